@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(dronesim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(DRONESIM_WERROR "Treat warnings as errors" OFF)
+option(DRONESIM_TESTS "Build the tests" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(DRONESIM_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_package(PkgConfig REQUIRED)
+# Double-precision Bullet: the float64 build ships its own pkg-config file.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+
+# Where the binaries look for assets/ and scenes/ when not told otherwise.
+set(DRONESIM_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(controllers)
+add_subdirectory(drones)
+add_subdirectory(engine)
+add_subdirectory(app)
+
+if(DRONESIM_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

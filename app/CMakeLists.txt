@@ -1,0 +1,6 @@
+add_executable(dronesim main.cpp)
+target_link_libraries(dronesim PRIVATE dronesim_engine)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(dronesim PRIVATE CLI11::CLI11)
+endif()
+set_target_properties(dronesim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

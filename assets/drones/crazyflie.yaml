@@ -1,0 +1,40 @@
+# crazyflie: Bitcraze Crazyflie 2.0, "x" layout, with RotorPy's parameters
+# (vehicles/crazyflie_params.py, in rad/s units) and gym-pybullet-drones' drag coefficients
+# (assets/cf2x.urdf). Source: ../shared/reference/vehicle-parameters.md.
+name: crazyflie
+source: "RotorPy crazyflie_params.py; drag from gym-pybullet-drones cf2x.urdf"
+mass: 0.03                          # kg (RotorPy)
+inertia: [1.43e-5, 1.43e-5, 2.89e-5]  # Ixx, Iyy, Izz, kg*m^2 (RotorPy; Izz exceeds Ixx + Iyy by 1 %, as published)
+# Arm 0.043 m on the diagonals (RotorPy): +-0.043/sqrt(2) = +-0.0304 m on x and y.
+# Diagonal rotors share a spin sign.
+rotors:
+  - {position: [0.0304, 0.0304, 0.0], spin: -1}
+  - {position: [-0.0304, 0.0304, 0.0], spin: 1}
+  - {position: [-0.0304, -0.0304, 0.0], spin: -1}
+  - {position: [0.0304, -0.0304, 0.0], spin: 1}
+c_f: 2.3e-8          # k_eta, N/(rad/s)^2 (RotorPy)
+c_d: 7.8e-10         # k_m, N*m/(rad/s)^2 (RotorPy)
+motor_tau: 0.072     # s (RotorPy, as given in the reference sheet)
+w_min: 0.0           # rad/s (RotorPy)
+w_max: 2500.0        # rad/s (RotorPy)
+drag:
+  linear: [0.0, 0.0, 0.0]               # N/(m/s)
+  rotor: [9.1785e-7, 9.1785e-7, 10.311e-7]  # N/((rad/s)*(m/s)), times sum |w_i| (gym-pybullet-drones)
+collision:
+  half_extents: [0.045, 0.045, 0.015]   # m (CHOSEN: frame plus props)
+prop_radius: 0.0231  # m (gym-pybullet-drones 2.31348e-2)
+# RotorPy's SE(3) gains are per unit mass / inertia: kp_pos (6.5, 6.5, 15), kd_pos (4, 4, 9),
+# kp_att 544, kd_att 46.64. Here they are multiplied by m and J (N/m, N*m/rad); see README.
+controller:
+  type: cascaded
+  rate_hz: 500
+  position_rate_hz: 250
+  attitude: geometric
+  gains:
+    kp: [0.195, 0.195, 0.45]
+    ki: [0.03, 0.03, 0.09]
+    kd: [0.12, 0.12, 0.27]
+    i_limit: 0.1
+    tilt_limit: 0.6
+    k_R: [7.78e-3, 7.78e-3, 7.86e-3]
+    k_w: [6.67e-4, 6.67e-4, 1.35e-3]

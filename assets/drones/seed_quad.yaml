@@ -1,0 +1,42 @@
+# seed_quad: the lecture's worked example (MIT 16.485, Carlone, lectures 6-7), "+" layout.
+# Source: ../shared/reference/quadrotor-control-lesson.txt for m, c_f, c_d, L; the lesson gives
+# no inertia, motor lag, speed limits, drag or size, so those are our choices (marked CHOSEN).
+name: seed_quad
+source: "lecture worked example; CHOSEN values noted per field"
+mass: 1.0                      # kg (lesson)
+inertia: [0.01, 0.01, 0.018]   # Ixx, Iyy, Izz, kg*m^2 (CHOSEN: order 1e-2 for a 1 kg, 0.25 m quad)
+# Rotor positions in the body frame (FLU, m) and reaction-torque spin signs s_i. With arm L = 0.25 m
+# this layout makes the derived mixer equal the lesson's Fbar: rotor 1 at (-L,0), 2 at (0,-L),
+# 3 at (L,0), 4 at (0,L); yaw row [-c_d, c_d, -c_d, c_d].
+rotors:
+  - {position: [-0.25, 0.0, 0.0], spin: -1}
+  - {position: [0.0, -0.25, 0.0], spin: 1}
+  - {position: [0.25, 0.0, 0.0], spin: -1}
+  - {position: [0.0, 0.25, 0.0], spin: 1}
+c_f: 1.0e-5          # thrust coefficient, N/(rad/s)^2 (lesson)
+c_d: 1.0e-6          # reaction-torque coefficient, N*m/(rad/s)^2 (lesson)
+motor_tau: 0.02      # motor time constant, s (CHOSEN: typical of 10-inch props)
+w_min: 0.0           # rad/s (CHOSEN: rotors do not reverse)
+w_max: 800.0         # rad/s (CHOSEN: 6.4 N per rotor, thrust-to-weight 2.6)
+drag:
+  linear: [0.1, 0.1, 0.1]   # body-axis drag, N/(m/s) (CHOSEN: the lesson's altitude-axis b = 0.1)
+  rotor: [0.0, 0.0, 0.0]    # N/((rad/s)*(m/s))
+collision:
+  half_extents: [0.3, 0.3, 0.05]   # m (CHOSEN: arm plus part of the prop disc)
+prop_radius: 0.1     # m (CHOSEN), rendering only
+# Default controller. Gains found by pole placement on the linearised loops and then checked in
+# the lesson scenes (README, "Control stack"): attitude wn = 15 rad/s, zeta = 0.8 (k_R = J wn^2,
+# k_w = 2 zeta wn J); yaw wn = 8 rad/s; position wn ~ 2.4 rad/s, zeta ~ 0.8 (kp = m wn^2, kd = 2 zeta wn m).
+controller:
+  type: cascaded
+  rate_hz: 500            # attitude loop, Hz
+  position_rate_hz: 250   # position loop, Hz
+  attitude: geometric
+  gains:
+    kp: [6.0, 6.0, 10.0]      # N/m
+    ki: [1.5, 1.5, 3.0]       # N/(m*s)
+    kd: [4.0, 4.0, 6.0]       # N/(m/s)
+    i_limit: 4.0              # N
+    tilt_limit: 0.6           # rad
+    k_R: [2.25, 2.25, 1.15]   # N*m/rad
+    k_w: [0.24, 0.24, 0.23]   # N*m/(rad/s)

@@ -1,0 +1,10 @@
+# Pure control math: Eigen only (no Bullet, no GL).
+add_library(dronesim_controllers
+  pid.cpp
+  position_control.cpp
+  attitude_control.cpp
+  controller.cpp
+  metrics.cpp
+)
+target_include_directories(dronesim_controllers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(dronesim_controllers PUBLIC Eigen3::Eigen)

@@ -1,0 +1,85 @@
+#include "controllers/controller.hpp"
+
+#include <cmath>
+
+#include "controllers/so3.hpp"
+
+namespace dronesim::ctrl {
+
+bool parse_controller_type(std::string_view name, ControllerType& out) {
+  if (name == "open_loop") out = ControllerType::open_loop;
+  else if (name == "cascaded") out = ControllerType::cascaded;
+  else if (name == "lqr") out = ControllerType::lqr;
+  else return false;
+  return true;
+}
+
+bool parse_attitude_law(std::string_view name, AttitudeLaw& out) {
+  if (name == "geometric") out = AttitudeLaw::geometric;
+  else if (name == "euler") out = AttitudeLaw::euler;
+  else return false;
+  return true;
+}
+
+const char* to_string(ControllerType type) {
+  switch (type) {
+    case ControllerType::open_loop: return "open_loop";
+    case ControllerType::cascaded: return "cascaded";
+    case ControllerType::lqr: return "lqr";
+  }
+  return "?";
+}
+
+Wrench OpenLoopController::update(const State& /*x*/, const Setpoint& /*sp*/) {
+  return Wrench{vehicle_.mass * vehicle_.gravity, Eigen::Vector3d::Zero()};
+}
+
+CascadedController::CascadedController(const ControllerConfig& config, const VehicleParams& vehicle)
+    : Controller(config, vehicle), position_(vehicle, config.position) {
+  set_config(config);
+}
+
+void CascadedController::set_config(const ControllerConfig& config) {
+  config_ = config;
+  position_.set_gains(config.position);
+  outer_every_ = std::max(1, static_cast<int>(std::lround(config.rate_hz / config.position_rate_hz)));
+}
+
+void CascadedController::reset() {
+  position_.reset();
+  inner_steps_ = 0;
+  target_ = AttitudeTarget{};
+  saturated_ = false;
+}
+
+Wrench CascadedController::update(const State& x, const Setpoint& sp) {
+  const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
+  if (inner_steps_ % outer_every_ == 0) {
+    target_ = position_.update(x, sp, outer_every_ / config_.rate_hz, saturated_);
+  }
+  ++inner_steps_;
+
+  Wrench out;
+  out.thrust = position_.thrust_for(target_.f_W, R);
+  if (config_.attitude == AttitudeLaw::geometric) {
+    out.torque_B = geometric_torque(config_.attitude_gains, vehicle_.J, R, x.w_B, target_.R_d, target_.w_d,
+                                    Eigen::Vector3d::Zero());
+  } else {
+    out.torque_B = euler_pd_torque(config_.attitude_gains, R, x.w_B, target_.R_d, target_.w_d);
+  }
+  diag_.R_d = target_.R_d;
+  diag_.integral = position_.integral();
+  diag_.attitude_error = rotation_angle(R, target_.R_d);
+  return out;
+}
+
+std::unique_ptr<Controller> make_controller(const ControllerConfig& config, const VehicleParams& vehicle) {
+  switch (config.type) {
+    case ControllerType::open_loop: return std::make_unique<OpenLoopController>(config, vehicle);
+    case ControllerType::cascaded: return std::make_unique<CascadedController>(config, vehicle);
+    case ControllerType::lqr: break;
+  }
+  return nullptr;
+}
+
+}  // namespace dronesim::ctrl

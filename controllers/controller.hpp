@@ -1,0 +1,106 @@
+// One controller contract (as in the Crazyflie firmware): state + setpoint -> wrench, at the
+// controller's own rate, with reset. Every drone owns one instance; types are picked by name.
+//
+//   open_loop : hover feed-forward only, wrench = [m g, 0, 0, 0] (no feedback at all)
+//   cascaded  : position PID (outer, position_rate_hz) -> attitude (inner, rate_hz) -> wrench;
+//               attitude law "geometric" (Lee 2010 on SO(3)) or "euler" (naive ZYX PD)
+//   lqr       : hover LQR, see controllers/lqr.hpp
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "controllers/attitude_control.hpp"
+#include "controllers/position_control.hpp"
+#include "controllers/types.hpp"
+
+namespace dronesim::ctrl {
+
+enum class ControllerType { open_loop, cascaded, lqr };
+enum class AttitudeLaw { geometric, euler };
+
+/// Parses "open_loop" | "cascaded" | "lqr"; returns false for an unknown name.
+bool parse_controller_type(std::string_view name, ControllerType& out);
+/// Parses "geometric" | "euler".
+bool parse_attitude_law(std::string_view name, AttitudeLaw& out);
+const char* to_string(ControllerType type);
+
+struct LqrWeights {
+  /// State weights for x = [p(3), v(3), rotation vector(3), w_B(3)].
+  Eigen::Matrix<double, 12, 1> q = (Eigen::Matrix<double, 12, 1>() << 10, 10, 10, 1, 1, 1, 1, 1, 1, 0.1, 0.1, 0.1).finished();
+  /// Input weights for u = [thrust - m g (N), tau (N*m)].
+  Eigen::Vector4d r{1.0, 10.0, 10.0, 10.0};
+};
+
+struct ControllerConfig {
+  ControllerType type = ControllerType::cascaded;
+  double rate_hz = 500.0;           ///< inner-loop (attitude / LQR) rate, Hz
+  double position_rate_hz = 250.0;  ///< outer-loop rate, Hz (an integer divisor of rate_hz)
+  AttitudeLaw attitude = AttitudeLaw::geometric;
+  PositionGains position;
+  AttitudeGains attitude_gains;
+  LqrWeights lqr;
+};
+
+/// What the controller last computed, for telemetry and the GUI.
+struct ControllerDiagnostics {
+  Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();  ///< desired attitude
+  Eigen::Vector3d integral = Eigen::Vector3d::Zero(); ///< position I terms, N
+  double attitude_error = 0.0;                        ///< angle between R and R_d, rad
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+
+  /// One control step; the caller invokes it every 1/rate_hz() seconds of simulated time.
+  virtual Wrench update(const State& x, const Setpoint& sp) = 0;
+  virtual void reset() = 0;
+  /// New gains while running: the integral states carry over, so the output does not jump.
+  virtual void set_config(const ControllerConfig& config) = 0;
+
+  /// The mixer's verdict on the last command: true when it had to clip (for anti-windup).
+  void report_saturation(bool saturated) { saturated_ = saturated; }
+
+  double rate_hz() const { return config_.rate_hz; }
+  const ControllerConfig& config() const { return config_; }
+  const ControllerDiagnostics& diagnostics() const { return diag_; }
+
+ protected:
+  Controller(const ControllerConfig& config, const VehicleParams& vehicle) : config_(config), vehicle_(vehicle) {}
+
+  ControllerConfig config_;     ///< rates and gains
+  VehicleParams vehicle_;       ///< mass, inertia, gravity, thrust limit
+  bool saturated_ = false;      ///< mixer clipped the previous command
+  ControllerDiagnostics diag_;  ///< last internal targets
+};
+
+/// Hover feed-forward only.
+class OpenLoopController final : public Controller {
+ public:
+  OpenLoopController(const ControllerConfig& config, const VehicleParams& vehicle) : Controller(config, vehicle) {}
+  Wrench update(const State& x, const Setpoint& sp) override;
+  void reset() override {}
+  void set_config(const ControllerConfig& config) override { config_ = config; }
+};
+
+/// Position PID -> geometric (or Euler PD) attitude -> wrench.
+class CascadedController final : public Controller {
+ public:
+  CascadedController(const ControllerConfig& config, const VehicleParams& vehicle);
+  Wrench update(const State& x, const Setpoint& sp) override;
+  void reset() override;
+  void set_config(const ControllerConfig& config) override;
+
+ private:
+  PositionController position_;  ///< outer loop
+  AttitudeTarget target_;        ///< outer loop's last output
+  int outer_every_ = 1;          ///< inner steps per outer step
+  long inner_steps_ = 0;         ///< inner steps since reset
+};
+
+/// Builds the controller a scene names. LQR needs the model's linearization: see make_lqr_controller.
+std::unique_ptr<Controller> make_controller(const ControllerConfig& config, const VehicleParams& vehicle);
+
+}  // namespace dronesim::ctrl

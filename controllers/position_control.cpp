@@ -1,0 +1,81 @@
+#include "controllers/position_control.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dronesim::ctrl {
+
+PositionController::PositionController(const VehicleParams& vehicle, const PositionGains& gains)
+    : vehicle_(vehicle) {
+  set_gains(gains);
+}
+
+void PositionController::set_gains(const PositionGains& gains) {
+  gains_ = gains;
+  apply_limits();
+}
+
+void PositionController::apply_limits() {
+  const double weight = vehicle_.mass * vehicle_.gravity;
+  for (int i = 0; i < 3; ++i) {
+    axis_[i].set_gains({gains_.kp[i], gains_.ki[i], gains_.kd[i]});
+    axis_[i].set_derivative_filter(gains_.d_filter_tau);
+    axis_[i].set_anti_windup(gains_.anti_windup);
+    PidLimits lim;
+    lim.i_limit = gains_.i_limit;
+    if (i == 2) {
+      // The rotors cannot pull down, nor push more than their sum: bound the vertical
+      // correction to what is reachable so the output clamp (and anti-windup) sees it.
+      lim.u_min = -weight;
+      lim.u_max = std::isfinite(vehicle_.max_thrust) ? vehicle_.max_thrust - weight : lim.u_max;
+    }
+    axis_[i].set_limits(lim);
+  }
+}
+
+AttitudeTarget PositionController::update(const State& x, const Setpoint& sp, double dt, bool saturated) {
+  Eigen::Vector3d correction;
+  for (int i = 0; i < 3; ++i) {
+    correction[i] = axis_[i].update_with_rates(sp.p_W[i], x.p_W[i], sp.v_W[i], x.v_W[i], dt, saturated);
+  }
+  AttitudeTarget out;
+  out.f_W = correction + vehicle_.mass * (vehicle_.gravity * Eigen::Vector3d::UnitZ() + sp.a_W);
+  out.R_d = attitude_from_force(out.f_W, sp.yaw, gains_.tilt_limit);
+  out.w_d = Eigen::Vector3d(0.0, 0.0, sp.yaw_rate);
+  return out;
+}
+
+double PositionController::thrust_for(const Eigen::Vector3d& f_W, const Eigen::Matrix3d& R_WB) const {
+  return std::clamp(f_W.dot(R_WB.col(2)), 0.0, vehicle_.max_thrust);
+}
+
+void PositionController::reset() {
+  for (auto& pid : axis_) pid.reset();
+}
+
+Eigen::Vector3d PositionController::integral() const {
+  return {axis_[0].integral(), axis_[1].integral(), axis_[2].integral()};
+}
+
+Eigen::Matrix3d attitude_from_force(const Eigen::Vector3d& f_W, double yaw, double tilt_limit) {
+  const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d b3 = f_W.norm() > 1e-9 ? Eigen::Vector3d(f_W.normalized()) : e3;
+  const double tilt = std::acos(std::clamp(b3.dot(e3), -1.0, 1.0));
+  if (tilt > tilt_limit) {
+    // Keep the horizontal direction of the demand, cap its angle from vertical.
+    Eigen::Vector3d horizontal(b3.x(), b3.y(), 0.0);
+    const double n = horizontal.norm();
+    horizontal = n > 1e-9 ? Eigen::Vector3d(horizontal / n) : Eigen::Vector3d::UnitX();
+    b3 = std::cos(tilt_limit) * e3 + std::sin(tilt_limit) * horizontal;
+  }
+  const Eigen::Vector3d b1c(std::cos(yaw), std::sin(yaw), 0.0);
+  Eigen::Vector3d b2 = b3.cross(b1c);
+  if (b2.norm() < 1e-9) b2 = b3.cross(Eigen::Vector3d::UnitY());
+  b2.normalize();
+  const Eigen::Vector3d b1 = b2.cross(b3);
+  Eigen::Matrix3d R_d;
+  R_d << b1, b2, b3;
+  return R_d;
+}
+
+}  // namespace dronesim::ctrl

@@ -1,0 +1,61 @@
+// Outer loop: position PID -> ideal force -> desired attitude and collective thrust.
+//
+//   f_W   = -Kp e_p - Ki int(e_p) - Kd e_v + m g e3 + m a_d      (per-axis gains, e_p = p - p_d)
+//   b3_d  = f_W / |f_W|   (tilted back toward e3 when beyond the tilt limit)
+//   b1_c  = (cos psi_d, sin psi_d, 0);  b2_d = b3_d x b1_c / |.|;  b1_d = b2_d x b3_d
+//   R_d   = [b1_d b2_d b3_d];  thrust = f_W . (R e3), clamped to [0, max_thrust]
+// Reference: Lee, Leok, McClamroch 2010, eq. (12)-(15); the lesson's cascaded controller.
+#pragma once
+
+#include <array>
+
+#include "controllers/pid.hpp"
+#include "controllers/types.hpp"
+
+namespace dronesim::ctrl {
+
+struct PositionGains {
+  Eigen::Vector3d kp{6.0, 6.0, 8.0};  ///< N/m per axis (x, y, z world)
+  Eigen::Vector3d ki{1.0, 1.0, 2.0};  ///< N/(m*s)
+  Eigen::Vector3d kd{4.0, 4.0, 5.0};  ///< N/(m/s)
+  double i_limit = 5.0;               ///< |integral force| bound per axis, N
+  double tilt_limit = 0.6;            ///< max angle between b3_d and e3, rad
+  double d_filter_tau = 0.0;          ///< velocity-error low-pass time constant, s
+  bool anti_windup = true;            ///< conditional integration (off only for the windup lesson)
+};
+
+struct AttitudeTarget {
+  Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();  ///< desired attitude R_WB_d
+  Eigen::Vector3d f_W = Eigen::Vector3d::Zero();      ///< ideal force, N, world frame
+  Eigen::Vector3d w_d = Eigen::Vector3d::Zero();      ///< desired body rate (yaw-rate feed-forward), rad/s
+};
+
+class PositionController {
+ public:
+  PositionController() = default;
+  PositionController(const VehicleParams& vehicle, const PositionGains& gains);
+
+  void set_gains(const PositionGains& gains);
+  const PositionGains& gains() const { return gains_; }
+
+  /// One outer-loop step of length dt. saturated: the mixer clipped the last command.
+  AttitudeTarget update(const State& x, const Setpoint& sp, double dt, bool saturated);
+
+  /// Collective thrust for the current attitude: f_W . (R e3), within [0, max_thrust].
+  double thrust_for(const Eigen::Vector3d& f_W, const Eigen::Matrix3d& R_WB) const;
+
+  void reset();
+  Eigen::Vector3d integral() const;  ///< the three I terms, N
+
+ private:
+  void apply_limits();
+
+  VehicleParams vehicle_;       ///< mass, gravity, thrust limit
+  PositionGains gains_;         ///< per-axis gains and limits
+  std::array<Pid, 3> axis_{};   ///< x, y, z force PIDs (output: force correction, N)
+};
+
+/// Desired attitude from a force direction and heading, with the tilt limit applied.
+Eigen::Matrix3d attitude_from_force(const Eigen::Vector3d& f_W, double yaw, double tilt_limit);
+
+}  // namespace dronesim::ctrl

@@ -1,0 +1,135 @@
+#include "drones/model.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "drones/input_error.hpp"
+
+namespace dronesim {
+
+double QuadrotorModel::arm_length() const {
+  double sum = 0.0;
+  for (int i = 0; i < 4; ++i) sum += rotor_positions.col(i).head<2>().norm();
+  return sum / 4.0;
+}
+
+double QuadrotorModel::hover_speed() const { return std::sqrt(mass * 9.81 / (4.0 * c_f)); }
+
+ctrl::VehicleParams QuadrotorModel::vehicle(double gravity) const {
+  ctrl::VehicleParams v;
+  v.mass = mass;
+  v.J = inertia.asDiagonal();
+  v.gravity = gravity;
+  v.max_thrust = max_thrust();
+  return v;
+}
+
+void read_controller_config(const YamlMap& parent, std::string_view key, ctrl::ControllerConfig& c) {
+  const YamlMap block = parent.map(key, {"type", "rate_hz", "position_rate_hz", "attitude", "gains", "lqr"});
+  if (block.has("type")) {
+    const std::string type = block.string("type");
+    if (!ctrl::parse_controller_type(type, c.type)) {
+      block.fail("type", "unknown controller '" + type + "' (expected cascaded, lqr or open_loop)");
+    }
+  }
+  c.rate_hz = block.positive("rate_hz", c.rate_hz);
+  c.position_rate_hz = block.positive("position_rate_hz", c.position_rate_hz);
+  const double ratio = c.rate_hz / c.position_rate_hz;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
+    block.fail("position_rate_hz", "must divide rate_hz (" + std::to_string(c.rate_hz) + ") evenly");
+  }
+  if (block.has("attitude")) {
+    const std::string law = block.string("attitude");
+    if (!ctrl::parse_attitude_law(law, c.attitude)) {
+      block.fail("attitude", "unknown attitude law '" + law + "' (expected geometric or euler)");
+    }
+  }
+  if (block.has("gains")) {
+    const YamlMap g = block.map("gains", {"kp", "ki", "kd", "i_limit", "tilt_limit", "d_filter_tau", "anti_windup",
+                                          "k_R", "k_w"});
+    auto& p = c.position;
+    p.kp = g.vec3("kp", p.kp);
+    p.ki = g.vec3("ki", p.ki);
+    p.kd = g.vec3("kd", p.kd);
+    for (const char* k : {"kp", "ki", "kd"}) {
+      if (g.has(k) && (g.vec3(k).array() < 0.0).any()) g.fail(k, "gains must not be negative");
+    }
+    p.i_limit = g.non_negative("i_limit", p.i_limit);
+    p.tilt_limit = g.positive("tilt_limit", p.tilt_limit);
+    if (p.tilt_limit > M_PI / 2) g.fail("tilt_limit", "must be at most pi/2 rad");
+    p.d_filter_tau = g.non_negative("d_filter_tau", p.d_filter_tau);
+    p.anti_windup = g.boolean("anti_windup", p.anti_windup);
+    c.attitude_gains.k_R = g.vec3("k_R", c.attitude_gains.k_R);
+    c.attitude_gains.k_w = g.vec3("k_w", c.attitude_gains.k_w);
+    for (const char* k : {"k_R", "k_w"}) {
+      if (g.has(k) && (g.vec3(k).array() < 0.0).any()) g.fail(k, "gains must not be negative");
+    }
+  }
+  if (block.has("lqr")) {
+    const YamlMap l = block.map("lqr", {"q", "r"});
+    c.lqr.q = l.vector("q", 12, Eigen::VectorXd(c.lqr.q));
+    c.lqr.r = l.vector("r", 4, Eigen::VectorXd(c.lqr.r));
+    if ((c.lqr.q.array() < 0.0).any()) l.fail("q", "state weights must not be negative");
+    if ((c.lqr.r.array() <= 0.0).any()) l.fail("r", "input weights must be positive");
+  }
+}
+
+QuadrotorModel load_model(const std::string& path) {
+  const YAML::Node root = load_yaml_file(path);
+  const YamlMap m(root, path, "",
+                  {"name", "source", "mass", "inertia", "rotors", "c_f", "c_d", "motor_tau", "w_min", "w_max",
+                   "drag", "collision", "prop_radius", "controller"});
+  QuadrotorModel q;
+  q.file = path;
+  q.name = m.string("name", std::filesystem::path(path).stem().string());
+  q.mass = m.positive("mass");
+  q.inertia = m.vec3("inertia");
+  if ((q.inertia.array() <= 0.0).any()) m.fail("inertia", "principal moments must be positive");
+  // A rigid body has Ixx + Iyy >= Izz (and cyclic). Published Crazyflie values break this by
+  // 1 % (RotorPy: 1.43e-5 + 1.43e-5 < 2.89e-5), so allow a 2 % slack for measured data.
+  const Eigen::Vector3d& I = q.inertia;
+  const double slack = 1.02;
+  if (slack * (I.x() + I.y()) < I.z() || slack * (I.y() + I.z()) < I.x() || slack * (I.x() + I.z()) < I.y()) {
+    m.fail("inertia", "violates the triangle inequality of a rigid body (Ixx + Iyy >= Izz, and cyclic)");
+  }
+
+  const YAML::Node rotors = m.node()["rotors"];
+  if (!rotors) m.fail("rotors", "required field is missing");
+  if (!rotors.IsSequence() || rotors.size() != 4) m.fail_at(rotors, "rotors", "expected a list of 4 rotors");
+  for (int i = 0; i < 4; ++i) {
+    const YamlMap r(rotors[i], path, "rotors[" + std::to_string(i) + "]", {"position", "spin"});
+    q.rotor_positions.col(i) = r.vec3("position");
+    const double s = r.number("spin");
+    if (s != 1.0 && s != -1.0) r.fail("spin", "must be +1 or -1");
+    q.spins[i] = s;
+  }
+  q.c_f = m.positive("c_f");
+  q.c_d = m.positive("c_d");
+  q.motor_tau = m.non_negative("motor_tau");
+  q.w_min = m.non_negative("w_min", 0.0);
+  q.w_max = m.positive("w_max");
+  if (q.w_max <= q.w_min) m.fail("w_max", "must exceed w_min");
+  if (q.max_thrust() <= q.mass * 9.81) m.fail("w_max", "the rotors cannot lift the vehicle at full speed");
+  if (std::abs(q.mixer().matrix().determinant()) < 1e-300) {
+    m.fail("rotors", "rotor layout gives a singular mixer (no independent control of thrust and torques)");
+  }
+  if (m.has("drag")) {
+    const YamlMap d = m.map("drag", {"linear", "rotor"});
+    q.drag_linear = d.vec3("linear", q.drag_linear);
+    q.drag_rotor = d.vec3("rotor", q.drag_rotor);
+    if ((q.drag_linear.array() < 0.0).any()) d.fail("linear", "must not be negative");
+    if ((q.drag_rotor.array() < 0.0).any()) d.fail("rotor", "must not be negative");
+  }
+  if (m.has("collision")) {
+    const YamlMap c = m.map("collision", {"half_extents"});
+    q.collision_half_extents = c.vec3("half_extents");
+    if ((q.collision_half_extents.array() <= 0.0).any()) c.fail("half_extents", "must be positive");
+  }
+  q.prop_radius = m.positive("prop_radius", q.prop_radius);
+  if (m.has("controller")) {
+    read_controller_config(m, "controller", q.controller);
+  }
+  return q;
+}
+
+}  // namespace dronesim

@@ -1,0 +1,73 @@
+#include "drones/quadrotor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dronesim {
+
+Quadrotor::Quadrotor(const QuadrotorModel& model, const InitialState& init, double physics_dt)
+    : model_(&model), mixer_(model.mixer()) {
+  const Eigen::Vector3d& h = model.collision_half_extents;
+  shape_ = std::make_unique<btBoxShape>(to_bt(h));
+  // Bullet's default 4 cm margin would swallow a Crazyflie-sized box.
+  shape_->setMargin(std::min(0.01, 0.25 * h.minCoeff()));
+
+  btRigidBody::btRigidBodyConstructionInfo info(model.mass, nullptr, shape_.get(), to_bt(model.inertia));
+  info.m_startWorldTransform = btTransform(to_bt(init.q_WB.normalized()), to_bt(init.p_W));
+  info.m_linearDamping = 0.0;
+  info.m_angularDamping = 0.0;
+  info.m_friction = 0.6;
+  info.m_restitution = 0.0;
+  body_ = std::make_unique<btRigidBody>(info);
+  body_->setActivationState(DISABLE_DEACTIVATION);
+  body_->setLinearVelocity(to_bt(init.v_W));
+  body_->setAngularVelocity(to_bt(init.q_WB.normalized() * init.w_B));
+
+  motor_alpha_ = model.motor_tau > 0.0 ? 1.0 - std::exp(-physics_dt / model.motor_tau) : 1.0;
+  const double w0 = init.rotor_speed < 0.0 ? model.hover_speed() : init.rotor_speed;
+  set_rotor_speeds(Eigen::Vector4d::Constant(std::clamp(w0, model.w_min, model.w_max)));
+}
+
+ctrl::State Quadrotor::state() const {
+  const btTransform& T = body_->getWorldTransform();
+  ctrl::State s;
+  s.p_W = to_eigen(T.getOrigin());
+  s.q_WB = to_eigen(T.getRotation());
+  s.v_W = to_eigen(body_->getLinearVelocity());
+  s.w_B = s.q_WB.conjugate() * to_eigen(body_->getAngularVelocity());
+  return s;
+}
+
+void Quadrotor::update_motors() {
+  const Eigen::Vector4d target = w_cmd_.cwiseMax(model_->w_min).cwiseMin(model_->w_max);
+  w_ += motor_alpha_ * (target - w_);
+}
+
+Eigen::Vector4d Quadrotor::rotor_wrench() const {
+  return mixer_.matrix() * w_.cwiseProduct(w_.cwiseAbs());
+}
+
+void Quadrotor::apply_forces(const Eigen::Vector3d& wind_W, const Eigen::Vector3d& external_force_W) {
+  const btTransform& T = body_->getWorldTransform();
+  const btMatrix3x3& R = T.getBasis();
+  const btVector3 z_W = R.getColumn(2);
+  const QuadrotorModel& m = *model_;
+
+  double yaw_torque = 0.0;
+  double speed_sum = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const double u = w_[i] * std::abs(w_[i]);
+    const btVector3 r_W = R * to_bt(Eigen::Vector3d(m.rotor_positions.col(i)));
+    body_->applyForce(z_W * (m.c_f * u), r_W);
+    yaw_torque += m.spins[i] * m.c_d * u;
+    speed_sum += std::abs(w_[i]);
+  }
+  body_->applyTorque(z_W * yaw_torque);
+
+  const btVector3 v_rel_B = (body_->getLinearVelocity() - to_bt(wind_W)) * R;  // R^T v
+  const Eigen::Vector3d coeff = m.drag_linear + m.drag_rotor * speed_sum;
+  const btVector3 drag_B(-coeff.x() * v_rel_B.x(), -coeff.y() * v_rel_B.y(), -coeff.z() * v_rel_B.z());
+  body_->applyCentralForce(R * drag_B + to_bt(external_force_W));
+}
+
+}  // namespace dronesim

@@ -1,0 +1,10 @@
+# World, time stepping, wind, scene loading, telemetry and the headless runner.
+add_library(dronesim_engine
+  scene.cpp
+  world.cpp
+  telemetry.cpp
+  runner.cpp
+)
+target_include_directories(dronesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(dronesim_engine PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")
+target_link_libraries(dronesim_engine PUBLIC dronesim_drones nlohmann_json::nlohmann_json)

@@ -1,0 +1,185 @@
+#include "engine/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "drones/input_error.hpp"
+
+#ifndef DRONESIM_SOURCE_ROOT
+#define DRONESIM_SOURCE_ROOT "."
+#endif
+
+namespace dronesim {
+namespace fs = std::filesystem;
+
+int Scene::drone_index(const std::string& drone_name) const {
+  for (std::size_t i = 0; i < drones.size(); ++i) {
+    if (drones[i].name == drone_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::string find_model_file(const std::string& model, const std::string& scene_file) {
+  if (model.ends_with(".yaml") || model.find('/') != std::string::npos) {
+    const fs::path p = fs::path(scene_file).parent_path() / model;
+    return fs::exists(p) ? p.string() : model;
+  }
+  std::vector<fs::path> roots;
+  if (const char* env = std::getenv("DRONESIM_ASSETS")) roots.emplace_back(env);
+  // scenes/x.yaml -> assets/drones/; also a scene one level deeper (tests/scenes/x.yaml).
+  const fs::path dir = fs::absolute(scene_file).parent_path();
+  roots.push_back(dir.parent_path() / "assets");
+  roots.push_back(dir.parent_path().parent_path() / "assets");
+  roots.push_back(fs::path(DRONESIM_SOURCE_ROOT) / "assets");
+  for (const fs::path& r : roots) {
+    const fs::path p = r / "drones" / (model + ".yaml");
+    if (fs::exists(p)) return p.string();
+  }
+  return {};
+}
+
+namespace {
+
+Eigen::Quaterniond read_attitude(const YamlMap& d) {
+  if (d.has("orientation") && d.has("rpy")) d.fail("rpy", "give either orientation or rpy, not both");
+  if (d.has("orientation")) {
+    const Eigen::VectorXd q = d.vector("orientation", 4);
+    if (q.norm() < 1e-6) d.fail("orientation", "quaternion must not be zero");
+    return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  }
+  const Eigen::Vector3d rpy = d.vec3("rpy", Eigen::Vector3d::Zero());
+  return Eigen::Quaterniond(Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()));
+}
+
+/// physics_hz / rate is a whole number >= 1.
+bool divides_physics_rate(double rate, double physics_hz) {
+  const double ratio = physics_hz / rate;
+  return ratio > 1.0 - 1e-9 && std::abs(ratio - std::round(ratio)) < 1e-9;
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path) {
+  const YAML::Node root = load_yaml_file(path);
+  const YamlMap top(root, path, "", {"name", "duration", "seed", "world", "drones", "events", "camera"});
+  Scene s;
+  s.file = path;
+  s.name = top.string("name", fs::path(path).stem().string());
+  s.duration = top.positive("duration", 10.0);
+  s.seed = static_cast<std::uint64_t>(top.non_negative("seed", 0.0));
+
+  if (top.has("world")) {
+    const YamlMap w = top.map("world", {"physics_hz", "gravity", "ground", "wind", "log_hz", "crash_speed"});
+    s.world.physics_hz = w.positive("physics_hz", s.world.physics_hz);
+    s.world.gravity = w.non_negative("gravity", s.world.gravity);
+    s.world.ground = w.boolean("ground", s.world.ground);
+    s.world.log_hz = w.positive("log_hz", s.world.log_hz);
+    if (!divides_physics_rate(s.world.log_hz, s.world.physics_hz)) {
+      w.fail("log_hz", "must divide physics_hz (" + std::to_string(s.world.physics_hz) + ") evenly");
+    }
+    s.world.crash_speed = w.positive("crash_speed", s.world.crash_speed);
+    if (w.has("wind")) {
+      const YamlMap wind = w.map("wind", {"velocity", "turbulence", "turbulence_tau"});
+      s.world.wind.velocity = wind.vec3("velocity", s.world.wind.velocity);
+      s.world.wind.turbulence = wind.non_negative("turbulence", 0.0);
+      s.world.wind.turbulence_tau = wind.positive("turbulence_tau", 1.0);
+    }
+  }
+
+  const YAML::Node drones = root["drones"];
+  if (!drones) top.fail("drones", "required field is missing");
+  if (!drones.IsSequence() || drones.size() == 0) top.fail("drones", "expected a non-empty list of drones");
+  std::map<std::string, std::shared_ptr<const QuadrotorModel>> models;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < drones.size(); ++i) {
+    const YamlMap d(drones[i], path, "drones[" + std::to_string(i) + "]",
+                    {"name", "model", "position", "orientation", "rpy", "velocity", "angular_velocity",
+                     "rotor_speed", "controller", "target", "yaw", "color"});
+    DroneDesc dd;
+    dd.name = d.string("name", "d" + std::to_string(i));
+    if (!names.insert(dd.name).second) d.fail("name", "duplicate drone name '" + dd.name + "'");
+    if (dd.name.find_first_of(",\"\n") != std::string::npos) d.fail("name", "must not contain commas or quotes");
+
+    const std::string model = d.string("model");
+    const std::string model_file = find_model_file(model, path);
+    if (model_file.empty()) d.fail("model", "unknown model '" + model + "' (no assets/drones/" + model + ".yaml)");
+    auto it = models.find(model_file);
+    if (it == models.end()) {
+      it = models.emplace(model_file, std::make_shared<const QuadrotorModel>(load_model(model_file))).first;
+    }
+    dd.model = it->second;
+
+    dd.init.p_W = d.vec3("position");
+    dd.init.q_WB = read_attitude(d);
+    dd.init.v_W = d.vec3("velocity", Eigen::Vector3d::Zero());
+    dd.init.w_B = d.vec3("angular_velocity", Eigen::Vector3d::Zero());
+    dd.init.rotor_speed = d.has("rotor_speed") ? d.non_negative("rotor_speed") : -1.0;
+    dd.target = d.vec3("target", dd.init.p_W);
+    dd.yaw = d.number("yaw", 0.0);
+    dd.color = d.vec3("color", dd.color);
+    if ((dd.color.array() < 0.0).any() || (dd.color.array() > 1.0).any()) d.fail("color", "components must be in [0, 1]");
+
+    dd.controller = dd.model->controller;
+    if (d.has("controller")) read_controller_config(d, "controller", dd.controller);
+    if (!divides_physics_rate(dd.controller.rate_hz, s.world.physics_hz)) {
+      d.fail(d.has("controller") ? "controller" : "model",
+             "controller rate_hz (" + std::to_string(dd.controller.rate_hz) +
+                 ") must divide the physics rate evenly");
+    }
+    s.drones.push_back(std::move(dd));
+  }
+
+  if (top.has("events")) {
+    const YAML::Node events = root["events"];
+    if (!events.IsSequence()) top.fail("events", "expected a list of events");
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const YamlMap e(events[i], path, "events[" + std::to_string(i) + "]", {"t", "drone", "push", "target", "yaw"});
+      EventDesc ev;
+      ev.t = e.non_negative("t");
+      ev.tick = std::lround(ev.t * s.world.physics_hz);
+      const std::string who = e.string("drone");
+      ev.drone = s.drone_index(who);
+      if (ev.drone < 0) e.fail("drone", "no drone named '" + who + "'");
+      if (e.has("push") == e.has("target")) e.fail(e.has("push") ? "target" : "push", "an event is either push or target");
+      if (e.has("push")) {
+        const YamlMap p = e.map("push", {"force", "duration"});
+        ev.kind = EventDesc::Kind::push;
+        ev.force = p.vec3("force");
+        ev.duration = p.positive("duration");
+        if (e.has("yaw")) e.fail("yaw", "yaw belongs to a target event");
+      } else {
+        ev.kind = EventDesc::Kind::target;
+        ev.target = e.vec3("target");
+        if (e.has("yaw")) ev.yaw = e.number("yaw");
+      }
+      s.events.push_back(ev);
+    }
+    std::stable_sort(s.events.begin(), s.events.end(),
+                     [](const EventDesc& a, const EventDesc& b) { return a.tick < b.tick; });
+  }
+
+  if (top.has("camera")) {
+    const YamlMap c = top.map("camera", {"mode", "position", "look_at", "follow", "distance", "fov_deg", "orbit_period"});
+    CameraDesc& cam = s.camera;
+    cam.mode = c.string("mode", cam.mode);
+    if (cam.mode != "fixed" && cam.mode != "follow" && cam.mode != "orbit") {
+      c.fail("mode", "unknown camera mode '" + cam.mode + "' (expected fixed, follow or orbit)");
+    }
+    cam.position = c.vec3("position", cam.position);
+    cam.look_at = c.vec3("look_at", cam.look_at);
+    cam.follow = c.string("follow", s.drones.front().name);
+    if (s.drone_index(cam.follow) < 0) c.fail("follow", "no drone named '" + cam.follow + "'");
+    cam.distance = c.positive("distance", cam.distance);
+    cam.fov_deg = c.positive("fov_deg", cam.fov_deg);
+    if (cam.fov_deg >= 179.0) c.fail("fov_deg", "must be below 179 degrees");
+    cam.orbit_period = c.positive("orbit_period", cam.orbit_period);
+  }
+  return s;
+}
+
+}  // namespace dronesim

@@ -1,0 +1,82 @@
+// Scene description: what a scene file says, validated and immutable once loaded.
+// Format: scenes/README.md. Units SI; angles in rad; attitude quaternions (w, x, y, z).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "drones/model.hpp"
+#include "drones/quadrotor.hpp"
+
+namespace dronesim {
+
+struct WindDesc {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< steady wind, m/s, world frame
+  double turbulence = 0.0;            ///< std. dev. of the gust component per axis, m/s (0: none)
+  double turbulence_tau = 1.0;        ///< correlation time of the gusts (Ornstein-Uhlenbeck), s
+};
+
+struct WorldDesc {
+  double physics_hz = 1000.0;  ///< fixed physics rate, Hz
+  double gravity = 9.81;       ///< m/s^2 along -z
+  bool ground = true;          ///< static ground plane at z = 0
+  WindDesc wind;
+  double log_hz = 100.0;       ///< telemetry rate, Hz (an integer divisor of physics_hz)
+  double crash_speed = 3.0;    ///< ground impact speed above which a drone counts as crashed, m/s
+};
+
+struct DroneDesc {
+  std::string name;
+  std::shared_ptr<const QuadrotorModel> model;  ///< shared by all drones of one model
+  InitialState init;
+  ctrl::ControllerConfig controller;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< initial position setpoint, m
+  double yaw = 0.0;                                  ///< heading setpoint, rad
+  Eigen::Vector3d color = Eigen::Vector3d(0.9, 0.3, 0.2);  ///< RGB in [0, 1], for rendering
+};
+
+struct EventDesc {
+  enum class Kind { push, target };
+  double t = 0.0;                 ///< s
+  long tick = 0;                  ///< physics tick at which it fires: round(t * physics_hz)
+  int drone = 0;                  ///< index into Scene::drones
+  Kind kind = Kind::push;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< push: world-frame force, N
+  double duration = 0.0;                             ///< push: s
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< target: new position setpoint, m
+  std::optional<double> yaw;                         ///< target: new heading, rad
+};
+
+struct CameraDesc {
+  std::string mode = "fixed";                          ///< fixed | follow | orbit
+  Eigen::Vector3d position = Eigen::Vector3d(-4, -4, 3);  ///< eye, m (fixed)
+  Eigen::Vector3d look_at = Eigen::Vector3d(0, 0, 1.5);   ///< m (fixed, orbit centre)
+  std::string follow;                                  ///< drone name (follow)
+  double distance = 3.0;                               ///< m (follow, orbit)
+  double fov_deg = 60.0;                               ///< vertical field of view
+  double orbit_period = 20.0;                          ///< s per turn (orbit)
+};
+
+struct Scene {
+  std::string name;
+  std::string file;
+  double duration = 10.0;  ///< s
+  std::uint64_t seed = 0;  ///< random seed (turbulence)
+  WorldDesc world;
+  std::vector<DroneDesc> drones;
+  std::vector<EventDesc> events;  ///< sorted by tick, stable
+  CameraDesc camera;
+
+  int drone_index(const std::string& drone_name) const;  ///< -1 if absent
+};
+
+/// Loads and validates a scene; throws InputError (FILE:LINE:COL: FIELD: message).
+Scene load_scene(const std::string& path);
+
+/// Directory holding assets/ (the scene's repository, else the build's source tree).
+std::string find_model_file(const std::string& model, const std::string& scene_file);
+
+}  // namespace dronesim

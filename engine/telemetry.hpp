@@ -1,0 +1,43 @@
+// telemetry.csv: one row per drone per log tick. Columns (SI, world frame except w*):
+//   t,drone,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,x_ref,y_ref,z_ref,w1,w2,w3,w4,
+//   thrust,tau_x,tau_y,tau_z,att_err,saturated,crashed
+// thrust/tau: the controller's last wrench (N, N*m); att_err: angle to the desired attitude
+// (rad); saturated, crashed: 0/1. Numbers are written shortest-round-trip (std::to_chars), so
+// the file is byte-identical for identical runs.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "engine/world.hpp"
+
+namespace dronesim {
+
+class TelemetryWriter {
+ public:
+  /// Opens path + ".tmp"; commit() renames it to path. Throws std::runtime_error on I/O failure.
+  explicit TelemetryWriter(std::string path);
+  ~TelemetryWriter();  ///< an uncommitted file is removed
+  TelemetryWriter(const TelemetryWriter&) = delete;
+  TelemetryWriter& operator=(const TelemetryWriter&) = delete;
+
+  void write(const World& world);  ///< one row for every drone at the world's current time
+  void commit();
+
+  static const char* header();
+
+ private:
+  void flush();
+  void put(double v);
+  void put(const char* s);
+
+  std::string path_;
+  std::string tmp_;
+  std::FILE* file_ = nullptr;
+  std::string buffer_;
+};
+
+/// Writes `text` to path + ".tmp" and renames it onto path.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace dronesim

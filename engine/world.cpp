@@ -1,0 +1,178 @@
+#include "engine/world.hpp"
+
+#include <cmath>
+
+namespace dronesim {
+namespace {
+
+/// Standard normal from two uniform draws (Box-Muller): the same numbers on every platform,
+/// unlike std::normal_distribution.
+double standard_normal(std::mt19937_64& rng) {
+  const double u1 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+  const double u2 = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+bool finite_state(const ctrl::State& s) {
+  return s.p_W.allFinite() && s.v_W.allFinite() && s.q_WB.coeffs().allFinite() && s.w_B.allFinite();
+}
+
+constexpr double kRunawayDistance = 1e5;  // m
+constexpr double kRunawaySpeed = 1e3;     // m/s
+
+}  // namespace
+
+World::World(const Scene& scene, std::uint64_t seed)
+    : scene_(&scene), dt_(1.0 / scene.world.physics_hz), wind_(scene.world.wind.velocity), rng_(seed) {
+  collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+  dynamics_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                        collision_config_.get());
+  dynamics_->setGravity(btVector3(0, 0, -scene.world.gravity));
+
+  if (scene.world.ground) {
+    ground_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, ground_shape_.get());
+    info.m_friction = 0.8;
+    ground_ = std::make_unique<btRigidBody>(info);
+    ground_->setUserIndex(-1);
+    dynamics_->addRigidBody(ground_.get());
+  }
+
+  drones_.reserve(scene.drones.size());
+  for (std::size_t i = 0; i < scene.drones.size(); ++i) {
+    const DroneDesc& d = scene.drones[i];
+    DroneRuntime r;
+    r.desc = &d;
+    r.quad = std::make_unique<Quadrotor>(*d.model, d.init, dt_);
+    r.quad->body().setUserIndex(static_cast<int>(i));
+    r.controller = ctrl::make_controller(d.controller, d.model->vehicle(scene.world.gravity));
+    r.control_every = std::lround(scene.world.physics_hz / d.controller.rate_hz);
+    r.setpoint.p_W = d.target;
+    r.setpoint.yaw = d.yaw;
+    r.position_at_change = d.init.p_W;
+    dynamics_->addRigidBody(&r.quad->body());
+    drones_.push_back(std::move(r));
+  }
+}
+
+World::~World() {
+  for (auto& d : drones_) {
+    if (d.in_world) dynamics_->removeRigidBody(&d.quad->body());
+  }
+  if (ground_) dynamics_->removeRigidBody(ground_.get());
+}
+
+void World::set_target(std::size_t i, const Eigen::Vector3d& p_W, std::optional<double> yaw) {
+  DroneRuntime& d = drones_[i];
+  d.setpoint.p_W = p_W;
+  if (yaw) d.setpoint.yaw = *yaw;
+  d.target_changed_at = time();
+  d.position_at_change = d.quad->state().p_W;
+}
+
+void World::fire_events() {
+  const auto& events = scene_->events;
+  while (next_event_ < events.size() && events[next_event_].tick <= tick_) {
+    const EventDesc& e = events[next_event_++];
+    DroneRuntime& d = drones_[e.drone];
+    if (e.kind == EventDesc::Kind::push) {
+      d.push_force = e.force;
+      d.push_until_tick = tick_ + std::max(1L, std::lround(e.duration / dt_));
+    } else {
+      set_target(e.drone, e.target, e.yaw);
+    }
+  }
+}
+
+void World::update_wind() {
+  const WindDesc& w = scene_->world.wind;
+  if (w.turbulence <= 0.0) return;
+  // Ornstein-Uhlenbeck gusts: stationary std. dev. `turbulence`, correlation time tau.
+  const double a = std::exp(-dt_ / w.turbulence_tau);
+  const double b = w.turbulence * std::sqrt(1.0 - a * a);
+  for (int k = 0; k < 3; ++k) gust_[k] = a * gust_[k] + b * standard_normal(rng_);
+  wind_ = w.velocity + gust_;
+}
+
+void World::mark_crashed(DroneRuntime& d, const std::string& why) {
+  if (d.crashed) return;
+  d.crashed = true;
+  d.crash_reason = why;
+  d.crash_time = time();
+  d.quad->set_rotor_commands(Eigen::Vector4d::Zero());
+}
+
+void World::step() {
+  fire_events();
+  update_wind();
+
+  v_before_.resize(drones_.size());
+  for (std::size_t i = 0; i < drones_.size(); ++i) {
+    DroneRuntime& d = drones_[i];
+    if (!d.in_world) continue;
+    Quadrotor& q = *d.quad;
+    if (!d.crashed && tick_ % d.control_every == 0) {
+      d.last_wrench = d.controller->update(q.state(), d.setpoint);
+      const Allocation a = q.mixer().allocate(d.last_wrench.as_vector());
+      d.last_saturated = a.saturated;
+      d.controller->report_saturation(a.saturated);
+      q.set_rotor_commands(a.w_cmd);
+    }
+    q.update_motors();
+    const bool pushing = tick_ < d.push_until_tick;
+    q.apply_forces(wind_, pushing ? d.push_force : Eigen::Vector3d::Zero());
+    v_before_[i] = to_eigen(q.body().getLinearVelocity());
+  }
+
+  // maxSubSteps = 0: exactly one step of dt_, no interpolation, forces cleared afterwards.
+  dynamics_->stepSimulation(dt_, 0);
+  ++tick_;
+
+  for (auto& d : drones_) {
+    if (!d.in_world) continue;
+    const ctrl::State s = d.quad->state();
+    if (!finite_state(s) || s.p_W.norm() > kRunawayDistance || s.v_W.norm() > kRunawaySpeed) {
+      mark_crashed(d, finite_state(s) ? "diverged (runaway state)" : "diverged (non-finite state)");
+      dynamics_->removeRigidBody(&d.quad->body());
+      d.in_world = false;
+    }
+  }
+  check_contacts();
+}
+
+void World::check_contacts() {
+  std::set<std::pair<int, int>> touching;
+  const int n = dispatcher_->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* man = dispatcher_->getManifoldByIndexInternal(m);
+    if (man->getNumContacts() == 0) continue;
+    bool really = false;
+    for (int c = 0; c < man->getNumContacts(); ++c) really = really || man->getContactPoint(c).getDistance() <= 0.0;
+    if (!really) continue;
+    const int a = man->getBody0()->getUserIndex();
+    const int b = man->getBody1()->getUserIndex();
+    if (a >= 0 && b >= 0) {
+      touching.emplace(std::min(a, b), std::max(a, b));
+      continue;
+    }
+    const int i = std::max(a, b);  // the drone touching the ground
+    if (i < 0) continue;
+    DroneRuntime& d = drones_[i];
+    const double impact = -v_before_[i].z();
+    if (impact > scene_->world.crash_speed) {
+      mark_crashed(d, "hit the ground at " + std::to_string(impact) + " m/s");
+    }
+  }
+  for (const auto& pair : touching) {
+    if (!touching_.count(pair)) {
+      ++drones_[pair.first].collisions;
+      ++drones_[pair.second].collisions;
+    }
+  }
+  touching_ = std::move(touching);
+}
+
+}  // namespace dronesim

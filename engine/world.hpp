@@ -1,0 +1,101 @@
+// The simulated world: a Bullet dynamics world with a ground plane, wind and several
+// quadrotors, each with its own controller. One call to step() is one physics tick:
+//   1. scripted events due at this tick fire (pushes start, targets change);
+//   2. each drone whose controller is due reads its true state and gets a wrench, which the
+//      mixer turns into rotor commands (saturation is reported back to the controller);
+//   3. motors follow their commands (first-order lag), rotor forces, drag and pushes are put on
+//      the body once;
+//   4. Bullet advances exactly one fixed step (it clears the forces afterwards);
+//   5. crashes (hard ground impact, non-finite or runaway state) and drone-drone contacts are
+//      recorded. A crashed drone's motors stop; a diverged one leaves the Bullet world. The
+//      rest fly on.
+#pragma once
+
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <btBulletDynamicsCommon.h>
+
+#include "controllers/controller.hpp"
+#include "drones/quadrotor.hpp"
+#include "engine/scene.hpp"
+
+namespace dronesim {
+
+/// Live state of one drone in the world (what changes every step).
+struct DroneRuntime {
+  const DroneDesc* desc = nullptr;          ///< scene entry
+  std::unique_ptr<Quadrotor> quad;          ///< body, rotors, mixer
+  std::unique_ptr<ctrl::Controller> controller;
+  ctrl::Setpoint setpoint;                  ///< current reference
+  ctrl::Wrench last_wrench;                 ///< last controller output
+  bool last_saturated = false;              ///< mixer clipped the last command
+  long control_every = 1;                   ///< physics ticks per controller step
+  Eigen::Vector3d push_force = Eigen::Vector3d::Zero();  ///< active scripted push, N
+  long push_until_tick = -1;                ///< push ends before this tick
+  bool crashed = false;
+  bool in_world = true;                     ///< false once removed for diverging
+  std::string crash_reason;
+  double crash_time = -1.0;                 ///< s
+  int collisions = 0;                       ///< contacts begun with other drones
+  double target_changed_at = 0.0;           ///< time of the last setpoint change, s
+  Eigen::Vector3d position_at_change = Eigen::Vector3d::Zero();  ///< position then, m
+};
+
+class World {
+ public:
+  /// Builds the world from a scene; `seed` drives the turbulence.
+  World(const Scene& scene, std::uint64_t seed);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  void step();
+
+  double time() const { return static_cast<double>(tick_) * dt_; }
+  long tick() const { return tick_; }
+  double dt() const { return dt_; }
+  const Scene& scene() const { return *scene_; }
+  const Eigen::Vector3d& wind() const { return wind_; }
+
+  std::size_t size() const { return drones_.size(); }
+  DroneRuntime& drone(std::size_t i) { return drones_[i]; }
+  const DroneRuntime& drone(std::size_t i) const { return drones_[i]; }
+  btDiscreteDynamicsWorld& bullet() { return *dynamics_; }
+
+  /// Sets a drone's position reference now (GUI clicks and target events).
+  void set_target(std::size_t i, const Eigen::Vector3d& p_W, std::optional<double> yaw = std::nullopt);
+
+ private:
+  void fire_events();
+  void update_wind();
+  void check_contacts();
+  void mark_crashed(DroneRuntime& d, const std::string& why);
+
+  const Scene* scene_;
+  double dt_;
+  long tick_ = 0;
+  std::size_t next_event_ = 0;
+  Eigen::Vector3d wind_;        ///< steady + gust, m/s
+  Eigen::Vector3d gust_ = Eigen::Vector3d::Zero();
+  std::mt19937_64 rng_;
+
+  // Bullet, in construction order (destroyed in reverse).
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> dynamics_;
+  std::unique_ptr<btCollisionShape> ground_shape_;
+  std::unique_ptr<btRigidBody> ground_;
+
+  std::vector<DroneRuntime> drones_;
+  std::set<std::pair<int, int>> touching_;  ///< drone pairs in contact after the last step
+  std::vector<Eigen::Vector3d> v_before_;   ///< velocities before the step, for impact speeds
+};
+
+}  // namespace dronesim
