@@ -1,1 +1,22 @@
+include(GoogleTest)
 
+function(dronesim_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE DRONESIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}"
+                                             DRONESIM_BINARY="$<TARGET_FILE:dronesim>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# controllers/: Eigen only.
+dronesim_test(test_pid SOURCES test_pid.cpp LIBS dronesim_controllers)
+dronesim_test(test_attitude SOURCES test_attitude.cpp LIBS dronesim_controllers)
+dronesim_test(test_metrics SOURCES test_metrics.cpp LIBS dronesim_controllers)
+# drones/ and engine/.
+dronesim_test(test_mixer SOURCES test_mixer.cpp LIBS dronesim_drones)
+dronesim_test(test_physics SOURCES test_physics.cpp LIBS dronesim_engine)
+dronesim_test(test_scene SOURCES test_scene.cpp LIBS dronesim_engine)
+dronesim_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS dronesim_engine)
+dronesim_test(test_cli SOURCES test_cli.cpp LIBS dronesim_engine)
+add_dependencies(test_cli dronesim)

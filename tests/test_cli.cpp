@@ -1,0 +1,83 @@
+// The command-line contract: outputs, exit status, one-line errors, nothing half-written.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/telemetry.hpp"
+#include "support.hpp"
+
+namespace {
+
+struct Result {
+  int status;
+  std::string err;
+};
+
+Result run_cli(const std::string& args, const std::string& dir) {
+  const std::string err_file = dir + "/stderr.txt";
+  const std::string cmd = std::string(DRONESIM_BINARY) + " " + args + " >/dev/null 2>" + err_file;
+  const int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, dronesim::test::read_file(err_file)};
+}
+
+}  // namespace
+
+TEST(Cli, RunWritesTelemetryAndSummaryAsDesigned) {
+  dronesim::test::TempDir dir("cli_run");
+  const Result r = run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 2 --out " +
+                                dir.str() + "/out",
+                            dir.str());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = dronesim::test::read_file(dir.str() + "/out/telemetry.csv");
+  EXPECT_EQ(csv.rfind("t,drone,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,x_ref,y_ref,z_ref,w1,w2,w3,w4", 0), 0u);
+  // 2 s at 100 Hz plus the initial row, two drones, one header line.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 201);
+  const auto j = nlohmann::json::parse(dronesim::test::read_file(dir.str() + "/out/summary.json"));
+  for (const char* key : {"scene", "sim_time_s", "wall_time_s", "real_time_factor", "physics_hz", "drones"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_DOUBLE_EQ(j["sim_time_s"].get<double>(), 2.0);
+  ASSERT_EQ(j["drones"].size(), 2u);
+  for (const char* key : {"name", "final_position", "final_error_m", "rms_error_m", "max_error_m", "overshoot_pct",
+                          "settling_time_s", "steady_state_error_m", "crashed", "collisions"}) {
+    EXPECT_TRUE(j["drones"][0].contains(key)) << key;
+  }
+  // Nothing temporary left behind.
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/out/telemetry.csv.tmp"));
+}
+
+TEST(Cli, BadSceneIsOneLineAndExitStatusTwoAndNoOutput) {
+  dronesim::test::TempDir dir("cli_bad");
+  const std::string scene = dir.write("bad.yaml", "name: bad\ndrones:\n  - {name: a, model: seed_quad, position: [0, 0, 1], mass: 3}\n");
+  const Result r = run_cli("run " + scene + " --out " + dir.str() + "/out", dir.str());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, scene + ":3:54: drones[0].mass: unknown key (expected one of: name, model, position, orientation, "
+                           "rpy, velocity, angular_velocity, rotor_speed, controller, target, yaw, color)\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/out"));
+}
+
+TEST(Cli, BadFlagIsExitStatusTwo) {
+  dronesim::test::TempDir dir("cli_flag");
+  const std::string scene = dronesim::test::source_path("scenes/default.yaml");
+  const Result r = run_cli("run " + scene + " --duration -1 --out " + dir.str() + "/out", dir.str());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "command-line:1:3: --duration: must be a positive number of seconds\n");
+  const Result u = run_cli("run " + scene + " --frobnicate", dir.str());
+  EXPECT_EQ(u.status, 2);
+  EXPECT_EQ(std::count(u.err.begin(), u.err.end(), '\n'), 1) << u.err;
+  const Result missing = run_cli("run " + dir.str() + "/nope.yaml", dir.str());
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("nope.yaml:1:1: file: cannot read"), std::string::npos) << missing.err;
+}
+
+TEST(Cli, UnwritableOutputIsARunTimeFailureWithNoPartialFile) {
+  dronesim::test::TempDir dir("cli_unwritable");
+  // A regular file where the output directory should be: cannot be created (root or not).
+  dir.write("blocker", "x");
+  const Result r = run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 0.1 --out " +
+                                dir.str() + "/blocker/out",
+                            dir.str());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("dronesim: error:"), std::string::npos) << r.err;
+}

@@ -1,0 +1,185 @@
+// Physics: free fall, hover, rotor imbalance against an independent Newton-Euler RK4,
+// forces applied once per step, crash handling, determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "engine/runner.hpp"
+#include "engine/world.hpp"
+#include "support.hpp"
+
+using namespace dronesim;
+
+namespace {
+
+std::shared_ptr<QuadrotorModel> seed_model() {
+  return std::make_shared<QuadrotorModel>(load_model(test::source_path("assets/drones/seed_quad.yaml")));
+}
+
+DroneDesc drone(const std::string& name, std::shared_ptr<const QuadrotorModel> model, const Eigen::Vector3d& p,
+                ctrl::ControllerType type) {
+  DroneDesc d;
+  d.name = name;
+  d.model = std::move(model);
+  d.init.p_W = p;
+  d.target = p;
+  d.controller = d.model->controller;
+  d.controller.type = type;
+  return d;
+}
+
+/// A bare Bullet world with one quadrotor and no controller: rotor speeds are set by the test.
+struct BareWorld {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  Quadrotor quad;
+  double dt;
+  BareWorld(const QuadrotorModel& m, const InitialState& init, double g, double dt_) : quad(m, init, dt_), dt(dt_) {
+    world.setGravity(btVector3(0, 0, -g));
+    world.addRigidBody(&quad.body());
+  }
+  ~BareWorld() { world.removeRigidBody(&quad.body()); }
+  void step() {
+    quad.update_motors();
+    quad.apply_forces(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    world.stepSimulation(dt, 0);
+  }
+};
+
+}  // namespace
+
+TEST(Physics, FreeFallMatchesHalfGTSquared) {
+  // GIVEN a drone with its rotors stopped, no drag, 100 m up
+  auto m = seed_model();
+  m->drag_linear.setZero();
+  InitialState init;
+  init.p_W = {0, 0, 100};
+  init.rotor_speed = 0.0;
+  BareWorld w(*m, init, 9.81, 1e-3);
+  // WHEN it falls for 1 s
+  for (int i = 0; i < 1000; ++i) w.step();
+  // THEN it dropped 1/2 g t^2 within the semi-implicit Euler error g t dt / 2 ...
+  const double drop = 100.0 - w.quad.state().p_W.z();
+  const double t = 1.0, dt = 1e-3, g = 9.81;
+  EXPECT_NEAR(drop, 0.5 * g * t * t, 0.5 * g * t * dt + 1e-9);
+  // ... and exactly the symplectic-Euler sum g dt^2 n (n + 1) / 2.
+  EXPECT_NEAR(drop, g * dt * dt * 1000 * 1001 / 2.0, 1e-9);
+  EXPECT_NEAR(w.quad.state().v_W.z(), -g * t, 1e-9);
+}
+
+TEST(Physics, HoverFeedForwardHoldsAltitude) {
+  Scene s;
+  s.drones.push_back(drone("h", seed_model(), {0, 0, 2}, ctrl::ControllerType::open_loop));
+  World w(s, 0);
+  for (int i = 0; i < 5000; ++i) w.step();
+  const ctrl::State st = w.drone(0).quad->state();
+  EXPECT_NEAR(st.p_W.z(), 2.0, 1e-6);
+  EXPECT_NEAR(st.p_W.head<2>().norm(), 0.0, 1e-9);
+  EXPECT_NEAR(st.v_W.norm(), 0.0, 1e-6);
+}
+
+TEST(Physics, ForcesAreAppliedOncePerStepAndCleared) {
+  // GIVEN a hovering open-loop drone and a 2 N upward push for 0.5 s
+  Scene s;
+  s.drones.push_back(drone("p", seed_model(), {0, 0, 2}, ctrl::ControllerType::open_loop));
+  EventDesc e;
+  e.t = 0.0;
+  e.tick = 0;
+  e.kind = EventDesc::Kind::push;
+  e.force = {0, 0, 2.0};
+  e.duration = 0.5;
+  s.events.push_back(e);
+  World w(s, 0);
+  // WHEN stepped through the push
+  for (int i = 0; i < 500; ++i) {
+    w.step();
+    // THEN Bullet holds no leftover force after any step
+    ASSERT_EQ(to_eigen(w.drone(0).quad->body().getTotalForce()).norm(), 0.0);
+    ASSERT_EQ(to_eigen(w.drone(0).quad->body().getTotalTorque()).norm(), 0.0);
+  }
+  // AND the velocity is F/m t less the drag it met: with forces piling up it would be far larger.
+  const double vz = w.drone(0).quad->state().v_W.z();
+  const double b = 0.1;  // seed_quad vertical drag, N/(m/s)
+  const double expected = 2.0 / b * (1.0 - std::exp(-b * 0.5));  // dv/dt = 2 - b v, m = 1
+  EXPECT_NEAR(vz, expected, 2e-3);
+}
+
+TEST(Physics, RotorImbalanceRotatesAsNewtonEulerPredicts) {
+  // GIVEN rotor speeds off hover on every rotor (roll, pitch and yaw torque together), motors
+  // already at speed, no gravity so only rotation matters
+  auto m = seed_model();
+  m->motor_tau = 0.0;
+  m->drag_linear.setZero();
+  const double wh = m->hover_speed();
+  const Eigen::Vector4d w_rot(wh + 3.0, wh - 2.0, wh + 1.0, wh + 4.0);
+  InitialState init;
+  init.p_W = {0, 0, 10};
+  init.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 2, 3).normalized()));
+  init.w_B = {0.3, -0.2, 0.5};
+  BareWorld w(*m, init, 0.0, 1e-3);
+  w.quad.set_rotor_speeds(w_rot);
+
+  // The torque written out by hand from the geometry: sum r_i x (0, 0, c_f u_i) + s_i c_d u_i e3.
+  Eigen::Vector3d tau = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 4; ++i) {
+    const double u = w_rot[i] * w_rot[i];
+    tau += Eigen::Vector3d(m->rotor_positions.col(i)).cross(Eigen::Vector3d(0, 0, m->c_f * u));
+    tau.z() += m->spins[i] * m->c_d * u;
+  }
+  // WHEN both integrate 0.5 s
+  for (int i = 0; i < 500; ++i) w.step();
+  test::RotationState ref;
+  ref.q = init.q_WB;
+  ref.w = init.w_B;
+  ref = test::rk4_rotation(ref, m->inertia.asDiagonal(),
+                           [&](const Eigen::Quaterniond&, const Eigen::Vector3d&) { return tau; }, 1e-4, 5000);
+  // THEN body rates and attitude agree to the first-order integrator's accuracy
+  const ctrl::State st = w.quad.state();
+  EXPECT_GT(ref.w.norm(), 1.0);  // it really spun up
+  EXPECT_LT((st.w_B - ref.w).norm(), 0.01 * ref.w.norm());
+  EXPECT_LT(st.q_WB.angularDistance(ref.q), 0.01);
+}
+
+TEST(Physics, CrashedDroneIsFlaggedAndTheOthersFlyOn) {
+  Scene s;
+  auto m = seed_model();
+  s.drones.push_back(drone("ok", m, {0, 0, 2}, ctrl::ControllerType::cascaded));
+  s.drones.push_back(drone("flipped", m, {3, 0, 3}, ctrl::ControllerType::open_loop));
+  s.drones.back().init.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  s.drones.push_back(drone("nan", m, {-3, 0, 2}, ctrl::ControllerType::cascaded));
+  World w(s, 0);
+  for (int i = 0; i < 100; ++i) w.step();
+  // A non-finite state appears on one drone.
+  w.drone(2).quad->body().setLinearVelocity(btVector3(std::numeric_limits<double>::quiet_NaN(), 0, 0));
+  for (int i = 0; i < 2900; ++i) w.step();
+  EXPECT_TRUE(w.drone(1).crashed);  // thrust pointing down: it hits the ground hard
+  EXPECT_NE(w.drone(1).crash_reason.find("ground"), std::string::npos);
+  EXPECT_TRUE(w.drone(2).crashed);
+  EXPECT_NE(w.drone(2).crash_reason.find("non-finite"), std::string::npos);
+  EXPECT_FALSE(w.drone(2).in_world);
+  EXPECT_FALSE(w.drone(0).crashed);
+  EXPECT_NEAR((w.drone(0).quad->state().p_W - Eigen::Vector3d(0, 0, 2)).norm(), 0.0, 1e-3);
+}
+
+TEST(Physics, TwoRunsGiveByteIdenticalTelemetry) {
+  test::TempDir a("det_a"), b("det_b"), c("det_c");
+  Scene s = load_scene(test::source_path("scenes/default.yaml"));
+  s.world.wind.turbulence = 0.5;  // exercise the seeded gusts too
+  RunOptions o;
+  o.duration = 3.0;
+  o.out_dir = a.str();
+  run_scene(s, o);
+  o.out_dir = b.str();
+  run_scene(s, o);
+  o.out_dir = c.str();
+  o.seed = 99;
+  run_scene(s, o);
+  const std::string ta = test::read_file(a.str() + "/telemetry.csv");
+  EXPECT_GT(ta.size(), 10000u);
+  EXPECT_EQ(ta, test::read_file(b.str() + "/telemetry.csv"));
+  EXPECT_NE(ta, test::read_file(c.str() + "/telemetry.csv"));  // another seed, other gusts
+}

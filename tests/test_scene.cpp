@@ -1,0 +1,155 @@
+// Scene loading: a good scene loads; each kind of bad input is one line naming file, line,
+// column and field.
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "drones/input_error.hpp"
+#include "engine/scene.hpp"
+#include "support.hpp"
+
+using namespace dronesim;
+
+namespace {
+
+const char* kGood = R"(name: t
+duration: 2.0
+world: {physics_hz: 1000, gravity: 9.81, wind: {velocity: [1, 0, 0]}}
+drones:
+  - name: a
+    model: seed_quad
+    position: [0, 0, 1]
+  - name: b
+    model: crazyflie
+    position: [1, 0, 1]
+    controller: {type: cascaded, gains: {kp: [1, 1, 2]}}
+events:
+  - {t: 1.0, drone: a, push: {force: [1, 0, 0], duration: 0.1}}
+  - {t: 0.5, drone: b, target: [0, 0, 2]}
+)";
+
+/// Loads `text` as a scene (beside a copy of assets/) and returns the error message.
+std::string error_of(const std::string& text, const std::string& file = "scene.yaml") {
+  test::TempDir dir("scene");
+  const std::string path = dir.write(file, text);
+  try {
+    load_scene(path);
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    // Always "FILE:LINE:COL: FIELD: what", on one line.
+    EXPECT_TRUE(std::regex_search(msg, std::regex("^" + std::regex_replace(path, std::regex("[.]"), "\\.") +
+                                                 ":[0-9]+:[0-9]+: [^:]+: .+$")))
+        << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    return msg;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return {};
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+}  // namespace
+
+TEST(SceneLoading, GoodSceneLoads) {
+  test::TempDir dir("good");
+  const Scene s = load_scene(dir.write("s.yaml", kGood));
+  ASSERT_EQ(s.drones.size(), 2u);
+  EXPECT_EQ(s.drones[1].model->name, "crazyflie");
+  EXPECT_EQ(s.drones[1].controller.position.kp, Eigen::Vector3d(1, 1, 2));
+  EXPECT_EQ(s.drones[0].target, Eigen::Vector3d(0, 0, 1));
+  // Events are sorted by time.
+  EXPECT_EQ(s.events[0].kind, EventDesc::Kind::target);
+  EXPECT_EQ(s.events[1].tick, 1000);
+}
+
+TEST(SceneLoading, EveryShippedSceneLoads) {
+  for (const auto& entry : std::filesystem::directory_iterator(test::source_path("scenes"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(load_scene(entry.path().string())) << entry.path();
+  }
+}
+
+TEST(SceneLoading, UnknownKey) {
+  const std::string m = error_of(replace(kGood, "    position: [0, 0, 1]", "    positon: [0, 0, 1]"));
+  EXPECT_NE(m.find(":7:5: drones[0].positon: unknown key"), std::string::npos) << m;
+}
+
+TEST(SceneLoading, WrongType) {
+  const std::string m = error_of(replace(kGood, "duration: 2.0", "duration: soon"));
+  EXPECT_NE(m.find(":2:11: duration: expected a number"), std::string::npos) << m;
+  const std::string v = error_of(replace(kGood, "position: [1, 0, 1]", "position: [1, 0]"));
+  EXPECT_NE(v.find(":10:15: drones[1].position: expected a list of 3 numbers"), std::string::npos) << v;
+}
+
+TEST(SceneLoading, NaNAndInfinity) {
+  const std::string n = error_of(replace(kGood, "velocity: [1, 0, 0]", "velocity: [.nan, 0, 0]"));
+  EXPECT_NE(n.find(":3:60: world.wind.velocity[0]: must be finite"), std::string::npos) << n;
+  const std::string i = error_of(replace(kGood, "gravity: 9.81", "gravity: .inf"));
+  EXPECT_NE(i.find(":3:36: world.gravity: must be finite"), std::string::npos) << i;
+}
+
+TEST(SceneLoading, NegativeMassInTheModel) {
+  test::TempDir dir("mass");
+  std::string model = test::read_file(test::source_path("assets/drones/seed_quad.yaml"));
+  model = replace(model, "mass: 1.0 ", "mass: -1.0 ");
+  const std::string model_path = dir.write("neg.yaml", model);
+  const std::string scene = dir.write("s.yaml", replace(kGood, "model: seed_quad", "model: neg.yaml"));
+  try {
+    load_scene(scene);
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(model_path + ":6:7: mass: must be positive", 0), 0u) << msg;
+  }
+}
+
+TEST(SceneLoading, NonPositiveRate) {
+  const std::string m = error_of(replace(kGood, "physics_hz: 1000", "physics_hz: 0"));
+  EXPECT_NE(m.find(":3:21: world.physics_hz: must be positive"), std::string::npos) << m;
+  const std::string c = error_of(replace(kGood, "{type: cascaded,", "{type: cascaded, rate_hz: -5,"));
+  EXPECT_NE(c.find("drones[1].controller.rate_hz: must be positive"), std::string::npos) << c;
+  const std::string d = error_of(replace(kGood, "{type: cascaded,", "{type: cascaded, rate_hz: 300,"));
+  EXPECT_NE(d.find("must divide"), std::string::npos) << d;
+}
+
+TEST(SceneLoading, UnknownModel) {
+  const std::string m = error_of(replace(kGood, "model: crazyflie", "model: crazyfly"));
+  EXPECT_NE(m.find(":9:12: drones[1].model: unknown model 'crazyfly'"), std::string::npos) << m;
+}
+
+TEST(SceneLoading, UnknownDroneName) {
+  const std::string m = error_of(replace(kGood, "drone: a,", "drone: z,"));
+  EXPECT_NE(m.find(":13:21: events[0].drone: no drone named 'z'"), std::string::npos) << m;
+}
+
+TEST(SceneLoading, UnknownControllerType) {
+  const std::string m = error_of(replace(kGood, "type: cascaded", "type: magic"));
+  EXPECT_NE(m.find(":11:24: drones[1].controller.type: unknown controller 'magic'"), std::string::npos) << m;
+}
+
+TEST(SceneLoading, UnreadableFile) {
+  try {
+    load_scene("/nonexistent/dir/scene.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/scene.yaml:1:1: file: cannot read: No such file or directory");
+  }
+  // A directory is not a readable scene either.
+  test::TempDir dir("unreadable");
+  EXPECT_THROW(load_scene(dir.str()), InputError);
+}
+
+TEST(SceneLoading, YamlSyntaxError) {
+  const std::string m = error_of("name: x\ndrones: [ {name: a\n");
+  EXPECT_NE(m.find(": yaml: "), std::string::npos) << m;
+}
+
+TEST(SceneLoading, MissingRequiredField) {
+  const std::string m = error_of("name: x\n");
+  EXPECT_NE(m.find(":1:1: drones: required field is missing"), std::string::npos) << m;
+}
