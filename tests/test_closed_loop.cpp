@@ -1,1 +1,186 @@
+// Closed loop in the Bullet world: the lesson scenes' promises, asserted on the real simulator.
+#include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
+
+#include "controllers/so3.hpp"
+#include "engine/runner.hpp"
+#include "engine/world.hpp"
+#include "support.hpp"
+
+using namespace dronesim;
+
+namespace {
+
+Scene lesson(const std::string& name) { return load_scene(test::source_path("scenes/" + name + ".yaml")); }
+
+/// Steps the world for the scene's duration, calling `each` after every step.
+void fly(World& w, const std::function<void(const World&)>& each) {
+  const long ticks = std::lround(w.scene().duration * w.scene().world.physics_hz);
+  for (long k = 0; k < ticks; ++k) {
+    w.step();
+    each(w);
+  }
+}
+
+double error_of(const World& w, std::size_t i) { return (w.drone(i).quad->state().p_W - w.drone(i).setpoint.p_W).norm(); }
+
+/// Angle between body z and world z, rad.
+double tilt_of(const World& w, std::size_t i) {
+  return std::acos(std::clamp(w.drone(i).quad->state().q_WB.toRotationMatrix()(2, 2), -1.0, 1.0));
+}
+
+}  // namespace
+
+TEST(ClosedLoop, GustRejectionReturnsWithinFiveCentimetresInThreeSeconds) {
+  // GIVEN the lesson scene: hover at 2 m, a gust at t = 1 s
+  const Scene s = lesson("gust_rejection");
+  ASSERT_EQ(s.events.size(), 1u);
+  const double t_gust = s.events[0].t;
+  World w(s, 0);
+  double peak = 0.0, worst_after = 0.0;
+  // WHEN it flies
+  fly(w, [&](const World& world) {
+    const double e = error_of(world, 0);
+    peak = std::max(peak, e);
+    if (world.time() >= t_gust + 3.0) worst_after = std::max(worst_after, e);
+  });
+  // THEN the gust carried it about 0.5 m and 3 s later it is back within 5 cm, for good
+  EXPECT_GT(peak, 0.4);
+  EXPECT_LT(peak, 0.6);
+  EXPECT_LT(worst_after, 0.05);
+  EXPECT_FALSE(w.drone(0).crashed);
+}
+
+TEST(ClosedLoop, SteadyWindPdKeepsAnOffsetPidRemovesIt) {
+  const Scene s = lesson("steady_wind");
+  const int pd = s.drone_index("pd"), pid = s.drone_index("pid");
+  ASSERT_GE(pd, 0);
+  ASSERT_GE(pid, 0);
+  ASSERT_EQ(s.drones[pd].controller.position.ki.norm(), 0.0);
+  ASSERT_GT(s.drones[pid].controller.position.ki.x(), 0.0);
+  World w(s, 0);
+  fly(w, [](const World&) {});
+  // The disturbance is the drag of the wind on a drone at rest: D v_wind (x axis of the body,
+  // which stays level), balanced at steady state by K_p e alone in a PD loop.
+  const double disturbance = s.drones[pd].model->drag_linear.x() * s.world.wind.velocity.x();
+  const double predicted = disturbance / s.drones[pd].controller.position.kp.x();
+  ASSERT_GT(predicted, 0.01);
+  const double pd_offset = error_of(w, pd);
+  EXPECT_NEAR(pd_offset, predicted, 0.2 * predicted);
+  // The offset is downwind.
+  EXPECT_GT(w.drone(pd).quad->state().p_W.x() - w.drone(pd).setpoint.p_W.x(), 0.0);
+  EXPECT_LT(error_of(w, pid), 0.01);
+}
+
+TEST(ClosedLoop, AntiWindupHalvesTheOvershootAfterRelease) {
+  const Scene s = lesson("windup");
+  const int aw = s.drone_index("anti_windup"), naw = s.drone_index("no_anti_windup");
+  ASSERT_TRUE(s.drones[aw].controller.position.anti_windup);
+  ASSERT_FALSE(s.drones[naw].controller.position.anti_windup);
+  const double release = s.events[0].t + s.events[0].duration;
+  World w(s, 0);
+  double peak_aw = -1e9, peak_naw = -1e9;
+  bool held = true;
+  fly(w, [&](const World& world) {
+    if (world.time() < release) {
+      held = held && world.drone(aw).quad->state().p_W.z() < 0.1 && world.drone(naw).quad->state().p_W.z() < 0.1;
+      return;
+    }
+    peak_aw = std::max(peak_aw, world.drone(aw).quad->state().p_W.z() - world.drone(aw).setpoint.p_W.z());
+    peak_naw = std::max(peak_naw, world.drone(naw).quad->state().p_W.z() - world.drone(naw).setpoint.p_W.z());
+  });
+  EXPECT_TRUE(held);  // really held on the ground
+  EXPECT_GT(peak_naw, 0.2);
+  EXPECT_LT(peak_aw, 0.5 * peak_naw);
+  EXPECT_FALSE(w.drone(aw).crashed);
+}
+
+TEST(ClosedLoop, FlipRecoveryGeometricWithinOneDegreeInFiveSeconds) {
+  const Scene s = lesson("flip_recovery");
+  const int geo = s.drone_index("geometric"), eul = s.drone_index("euler");
+  World w(s, 0);
+  double worst_geo = 0.0;
+  double last_bad_geo = 0.0, last_bad_eul = 0.0;
+  fly(w, [&](const World& world) {
+    const double a = world.drone(geo).controller->diagnostics().attitude_error;
+    if (world.time() >= 5.0) worst_geo = std::max(worst_geo, std::max(a, tilt_of(world, geo) - 0.02));
+    if (a > 1.0 * M_PI / 180) last_bad_geo = world.time();
+    if (world.drone(eul).controller->diagnostics().attitude_error > 1.0 * M_PI / 180) last_bad_eul = world.time();
+  });
+  EXPECT_LT(worst_geo, 1.0 * M_PI / 180);
+  EXPECT_FALSE(w.drone(geo).crashed);
+  // The Euler-angle PD takes longer from this attitude (the lesson's point, measured).
+  EXPECT_GT(last_bad_eul, last_bad_geo);
+}
+
+TEST(ClosedLoop, GeometricRecoversFromNearlyInvertedAboutAnyHorizontalAxis) {
+  Scene s = lesson("flip_recovery");
+  s.drones.resize(1);  // the geometric one
+  for (double az_deg : {0.0, 30.0, 45.0, 90.0, 135.0, 200.0, 300.0}) {
+    const double az = az_deg * M_PI / 180;
+    s.drones[0].init.q_WB = Eigen::AngleAxisd(178.0 * M_PI / 180, Eigen::Vector3d(std::cos(az), std::sin(az), 0));
+    World w(s, 0);
+    double worst = 0.0;
+    fly(w, [&](const World& world) {
+      if (world.time() >= 5.0) worst = std::max(worst, world.drone(0).controller->diagnostics().attitude_error);
+    });
+    EXPECT_LT(worst, 1.0 * M_PI / 180) << "axis azimuth " << az_deg;
+    EXPECT_FALSE(w.drone(0).crashed) << "axis azimuth " << az_deg;
+  }
+}
+
+TEST(ClosedLoop, OpenLoopDriftsClosedLoopReturns) {
+  const Scene s = lesson("open_vs_closed_loop");
+  World w(s, 0);
+  fly(w, [](const World&) {});
+  EXPECT_GT(error_of(w, s.drone_index("open")), 1.0);
+  EXPECT_LT(error_of(w, s.drone_index("closed")), 0.05);
+}
+
+TEST(ClosedLoop, PidStepReportsItsMetrics) {
+  const Scene s = lesson("pid_step");
+  const RunSummary r = run_scene(s, RunOptions{});
+  ASSERT_EQ(r.drones.size(), 1u);
+  const DroneSummary& d = r.drones[0];
+  EXPECT_NEAR(d.step_time_s, 1.0, 1e-9);
+  EXPECT_GT(d.step.overshoot_pct, 1.0);   // an integrator zero: some overshoot
+  EXPECT_LT(d.step.overshoot_pct, 40.0);
+  EXPECT_GT(d.step.rise_time_s, 0.1);
+  EXPECT_LT(d.step.rise_time_s, 2.0);
+  EXPECT_TRUE(std::isfinite(d.step.settling_time_s));
+  EXPECT_LT(d.step.settling_time_s, s.duration - d.step_time_s);
+  EXPECT_LT(d.step.steady_state_error, 0.01);
+  EXPECT_NEAR(d.final_position.z(), 1.0, 0.01);
+}
+
+TEST(ClosedLoop, CrashIsInTheSummaryAndTheOthersFlyOn) {
+  // One drone dropped upside down from 3 m next to the gust scene's drone.
+  Scene s = lesson("gust_rejection");
+  DroneDesc falling = s.drones[0];
+  falling.name = "falling";
+  falling.init.p_W = {3, 0, 3};
+  falling.target = falling.init.p_W;
+  falling.controller.type = ctrl::ControllerType::open_loop;
+  falling.init.q_WB = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  s.drones.push_back(falling);
+  const RunSummary r = run_scene(s, RunOptions{});
+  EXPECT_TRUE(r.drones[1].crashed);
+  EXPECT_GT(r.drones[1].crash_time_s, 0.0);
+  EXPECT_FALSE(r.drones[0].crashed);
+  EXPECT_LT(r.drones[0].tracking.final_error, 0.05);
+  const auto j = to_json(r);
+  EXPECT_TRUE(j["drones"][1]["crashed"].get<bool>());
+  EXPECT_FALSE(j["drones"][0]["crashed"].get<bool>());
+}
+
+TEST(ClosedLoop, CrazyflieHoldsAndSteps) {
+  // The second model with its default gains: a 0.5 m step in x and z.
+  const Scene s = lesson("default");
+  World w(s, 0);
+  fly(w, [](const World&) {});
+  const int cf = s.drone_index("cf");
+  EXPECT_LT(error_of(w, cf), 0.05);
+  EXPECT_FALSE(w.drone(cf).crashed);
+}

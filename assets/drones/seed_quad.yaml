@@ -33,9 +33,9 @@ controller:
   position_rate_hz: 250   # position loop, Hz
   attitude: geometric
   gains:
-    kp: [6.0, 6.0, 10.0]      # N/m
-    ki: [1.5, 1.5, 3.0]       # N/(m*s)
-    kd: [4.0, 4.0, 6.0]       # N/(m/s)
+    kp: [12.0, 12.0, 12.0]    # N/m
+    ki: [1.5, 1.5, 8.0]       # N/(m*s)
+    kd: [6.0, 6.0, 6.0]       # N/(m/s)
     i_limit: 4.0              # N
     tilt_limit: 0.6           # rad
     k_R: [2.25, 2.25, 1.15]   # N*m/rad
