@@ -1,4 +1,4 @@
-// dronesim command line: run | (analyze, gui, bench as they land).
+// dronesim command line: run | analyze | tune (gui, bench as they land).
 // Exit status: 0 done; 2 bad input (one line "FILE:LINE:COL: FIELD: what is wrong"); 1 run-time failure.
 #include <unistd.h>
 
@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "drones/input_error.hpp"
+#include "engine/analyze.hpp"
 #include "engine/runner.hpp"
+#include "engine/tuning.hpp"
 #include "engine/scene.hpp"
 
 namespace {
@@ -49,6 +51,62 @@ int run_command(const std::string& scene_file, std::optional<double> duration, s
   return 0;
 }
 
+/// A model name (seed_quad) or a path to a model or system file.
+std::string resolve_analysis_input(const std::string& what) {
+  if (what.find('/') != std::string::npos || what.ends_with(".yaml")) return what;
+  const std::string model = dronesim::find_model_file(what, "./scene.yaml");
+  return model.empty() ? what : model;
+}
+
+int analyze_command(const std::string& input, const std::vector<double>& q, const std::vector<double>& r, bool as_json,
+                    int argc, char** argv) {
+  dronesim::AnalyzeOptions opt;
+  if (!q.empty()) {
+    if (q.size() != 12) flag_error(argc, argv, "--q", "expected 12 state weights");
+    opt.q = Eigen::Map<const Eigen::VectorXd>(q.data(), 12);
+  }
+  if (!r.empty()) {
+    if (r.size() != 4) flag_error(argc, argv, "--r", "expected 4 input weights");
+    opt.r = Eigen::Map<const Eigen::VectorXd>(r.data(), 4);
+  }
+  const nlohmann::json report = dronesim::analyze_file(resolve_analysis_input(input), opt);
+  std::fputs(as_json ? (report.dump(2) + "\n").c_str() : dronesim::format_analysis(report).c_str(), stdout);
+  return 0;
+}
+
+int tune_command(const std::string& scene_file, const std::string& drone, const std::string& axis_name, bool as_json,
+                 int argc, char** argv) {
+  const dronesim::Scene scene = dronesim::load_scene(scene_file);
+  const int index = drone.empty() ? 0 : scene.drone_index(drone);
+  if (index < 0) flag_error(argc, argv, "--drone", "no drone named '" + drone + "' in " + scene_file);
+  const std::string axes = "xyz";
+  if (axis_name.size() != 1 || axes.find(axis_name) == std::string::npos) {
+    flag_error(argc, argv, "--axis", "expected x, y or z");
+  }
+  const int axis = static_cast<int>(axes.find(axis_name));
+  const dronesim::ZieglerNicholsResult r = dronesim::ziegler_nichols(scene, index, axis);
+  if (as_json) {
+    nlohmann::json j = {{"drone", scene.drones[index].name}, {"axis", axis_name}, {"found", r.found}};
+    if (r.found) {
+      j["ku"] = r.ku;
+      j["tu"] = r.tu;
+      j["gains"] = {{"kp", r.gains.kp}, {"ki", r.gains.ki}, {"kd", r.gains.kd}};
+    }
+    j["trials"] = nlohmann::json::array();
+    for (const auto& t : r.trials) j["trials"].push_back({{"kp", t.kp}, {"growth", t.growth}, {"period", t.period}});
+    std::printf("%s\n", j.dump(2).c_str());
+  } else if (!r.found) {
+    std::printf("%s, axis %s: no sustained oscillation for K_p up to %g: no ultimate gain\n",
+                scene.drones[index].name.c_str(), axis_name.c_str(), r.trials.back().kp);
+  } else {
+    std::printf("%s, axis %s: K_u = %.4g N/m, T_u = %.4g s (%zu simulations)\n", scene.drones[index].name.c_str(),
+                axis_name.c_str(), r.ku, r.tu, r.trials.size());
+    std::printf("Ziegler-Nichols: K_p = 0.6 K_u = %.4g, K_i = 1.2 K_u / T_u = %.4g, K_d = 0.075 K_u T_u = %.4g\n",
+                r.gains.kp, r.gains.ki, r.gains.kd);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -64,6 +122,22 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "output directory (default: out/<scene name>)");
   run->add_option("--seed", seed, "random seed (default: the scene's)");
 
+  std::string analyze_input;
+  std::vector<double> q_weights, r_weights;
+  bool as_json = false;
+  CLI::App* analyze = app.add_subcommand("analyze", "hover linearisation, eigenvalues, LQR and cascaded poles");
+  analyze->add_option("input", analyze_input, "model name (seed_quad), model file, or linear-system file")->required();
+  analyze->add_option("--q", q_weights, "LQR state weights (12), overriding the model's");
+  analyze->add_option("--r", r_weights, "LQR input weights (4), overriding the model's");
+  analyze->add_flag("--json", as_json, "machine-readable output");
+
+  std::string tune_drone, tune_axis = "z";
+  CLI::App* tune = app.add_subcommand("tune", "Ziegler-Nichols tuning of one axis of a drone, in simulation");
+  tune->add_option("scene", scene_file, "scene file with the drone")->required();
+  tune->add_option("--drone", tune_drone, "drone name (default: the first)");
+  tune->add_option("--axis", tune_axis, "x, y or z (default z)");
+  tune->add_flag("--json", as_json, "machine-readable output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -75,6 +149,8 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return run_command(scene_file, duration, seed, out_dir, argc, argv);
+    if (*tune) return tune_command(scene_file, tune_drone, tune_axis, as_json, argc, argv);
+    if (*analyze) return analyze_command(analyze_input, q_weights, r_weights, as_json, argc, argv);
   } catch (const dronesim::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;

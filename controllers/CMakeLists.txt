@@ -5,6 +5,10 @@ add_library(dronesim_controllers
   attitude_control.cpp
   controller.cpp
   metrics.cpp
+  care.cpp
+  linearize.cpp
+  lqr.cpp
+  analysis.cpp
 )
 target_include_directories(dronesim_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dronesim_controllers PUBLIC Eigen3::Eigen)

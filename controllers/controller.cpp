@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "controllers/lqr.hpp"
 #include "controllers/so3.hpp"
 
 namespace dronesim::ctrl {
@@ -77,7 +78,7 @@ std::unique_ptr<Controller> make_controller(const ControllerConfig& config, cons
   switch (config.type) {
     case ControllerType::open_loop: return std::make_unique<OpenLoopController>(config, vehicle);
     case ControllerType::cascaded: return std::make_unique<CascadedController>(config, vehicle);
-    case ControllerType::lqr: break;
+    case ControllerType::lqr: return std::make_unique<LqrController>(config, vehicle);
   }
   return nullptr;
 }

@@ -26,11 +26,13 @@ bool parse_controller_type(std::string_view name, ControllerType& out);
 bool parse_attitude_law(std::string_view name, AttitudeLaw& out);
 const char* to_string(ControllerType type);
 
-struct LqrWeights {
+struct LqrSettings {
   /// State weights for x = [p(3), v(3), rotation vector(3), w_B(3)].
   Eigen::Matrix<double, 12, 1> q = (Eigen::Matrix<double, 12, 1>() << 10, 10, 10, 1, 1, 1, 1, 1, 1, 0.1, 0.1, 0.1).finished();
   /// Input weights for u = [thrust - m g (N), tau (N*m)].
   Eigen::Vector4d r{1.0, 10.0, 10.0, 10.0};
+  /// Multiplies the optimal K (1 = optimal; other values only to show that they cost more).
+  double gain_scale = 1.0;
 };
 
 struct ControllerConfig {
@@ -40,7 +42,7 @@ struct ControllerConfig {
   AttitudeLaw attitude = AttitudeLaw::geometric;
   PositionGains position;
   AttitudeGains attitude_gains;
-  LqrWeights lqr;
+  LqrSettings lqr;
 };
 
 /// What the controller last computed, for telemetry and the GUI.
@@ -48,6 +50,8 @@ struct ControllerDiagnostics {
   Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();  ///< desired attitude
   Eigen::Vector3d integral = Eigen::Vector3d::Zero(); ///< position I terms, N
   double attitude_error = 0.0;                        ///< angle between R and R_d, rad
+  double state_cost = 0.0;                            ///< LQR: integral of x^T Q x so far
+  double control_cost = 0.0;                          ///< LQR: integral of u^T R u so far
 };
 
 class Controller {
@@ -92,6 +96,8 @@ class CascadedController final : public Controller {
   Wrench update(const State& x, const Setpoint& sp) override;
   void reset() override;
   void set_config(const ControllerConfig& config) override;
+  /// Sets the position integrators (N), e.g. to linearise the closed loop.
+  void set_integral(const Eigen::Vector3d& i) { position_.set_integral(i); }
 
  private:
   PositionController position_;  ///< outer loop
@@ -100,7 +106,8 @@ class CascadedController final : public Controller {
   long inner_steps_ = 0;         ///< inner steps since reset
 };
 
-/// Builds the controller a scene names. LQR needs the model's linearization: see make_lqr_controller.
+/// Builds the controller a scene names (LQR solves its Riccati equation here).
+/// Throws std::invalid_argument when an LQR design has no stabilizing solution.
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config, const VehicleParams& vehicle);
 
 }  // namespace dronesim::ctrl

@@ -50,6 +50,8 @@ class Pid {
   double update(double r, double y, double dt, bool external_saturation = false);
 
   void reset();
+  /// Sets the I term (output units), e.g. to linearise about a trimmed state.
+  void set_integral(double i) { integral_ = i; }
 
   double integral() const { return integral_; }          ///< the I term, output units
   double p_term() const { return p_term_; }              ///< last P term

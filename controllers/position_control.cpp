@@ -57,6 +57,10 @@ Eigen::Vector3d PositionController::integral() const {
   return {axis_[0].integral(), axis_[1].integral(), axis_[2].integral()};
 }
 
+void PositionController::set_integral(const Eigen::Vector3d& i) {
+  for (int k = 0; k < 3; ++k) axis_[k].set_integral(i[k]);
+}
+
 Eigen::Matrix3d attitude_from_force(const Eigen::Vector3d& f_W, double yaw, double tilt_limit) {
   const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d b3 = f_W.norm() > 1e-9 ? Eigen::Vector3d(f_W.normalized()) : e3;

@@ -46,6 +46,7 @@ class PositionController {
 
   void reset();
   Eigen::Vector3d integral() const;  ///< the three I terms, N
+  void set_integral(const Eigen::Vector3d& i);
 
  private:
   void apply_limits();

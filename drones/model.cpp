@@ -21,6 +21,11 @@ ctrl::VehicleParams QuadrotorModel::vehicle(double gravity) const {
   v.J = inertia.asDiagonal();
   v.gravity = gravity;
   v.max_thrust = max_thrust();
+  // Rotor-induced drag scales with the sum of rotor speeds; at hover that sum is 4 w_hover.
+  v.drag = drag_linear + drag_rotor * 4.0 * std::sqrt(mass * gravity / (4.0 * c_f));
+  // Linearised, u_i = w_i^2 follows its command with the motor's own time constant, and so does
+  // the wrench Fbar u.
+  v.motor_tau = motor_tau;
   return v;
 }
 
@@ -66,11 +71,12 @@ void read_controller_config(const YamlMap& parent, std::string_view key, ctrl::C
     }
   }
   if (block.has("lqr")) {
-    const YamlMap l = block.map("lqr", {"q", "r"});
+    const YamlMap l = block.map("lqr", {"q", "r", "gain_scale"});
     c.lqr.q = l.vector("q", 12, Eigen::VectorXd(c.lqr.q));
     c.lqr.r = l.vector("r", 4, Eigen::VectorXd(c.lqr.r));
     if ((c.lqr.q.array() < 0.0).any()) l.fail("q", "state weights must not be negative");
     if ((c.lqr.r.array() <= 0.0).any()) l.fail("r", "input weights must be positive");
+    c.lqr.gain_scale = l.positive("gain_scale", c.lqr.gain_scale);
   }
 }
 

@@ -4,6 +4,8 @@ add_library(dronesim_engine
   world.cpp
   telemetry.cpp
   runner.cpp
+  analyze.cpp
+  tuning.cpp
 )
 target_include_directories(dronesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(dronesim_engine PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")

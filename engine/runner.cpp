@@ -45,6 +45,8 @@ DroneSummary summarise(const DroneRuntime& d, const Trace& tr) {
   s.crash_reason = d.crash_reason;
   s.crash_time_s = d.crash_time;
   s.collisions = d.collisions;
+  s.state_cost = d.controller->diagnostics().state_cost;
+  s.control_cost = d.controller->diagnostics().control_cost;
   return s;
 }
 
@@ -135,6 +137,9 @@ nlohmann::json to_json(const RunSummary& s) {
     o["crash_reason"] = d.crashed ? nlohmann::json(d.crash_reason) : nlohmann::json(nullptr);
     o["crash_time_s"] = d.crashed ? nlohmann::json(d.crash_time_s) : nlohmann::json(nullptr);
     o["collisions"] = d.collisions;
+    if (d.controller == "lqr") {
+      o["lqr_cost"] = {{"state", d.state_cost}, {"control", d.control_cost}, {"total", d.state_cost + d.control_cost}};
+    }
     j["drones"].push_back(std::move(o));
   }
   return j;

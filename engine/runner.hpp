@@ -31,6 +31,8 @@ struct DroneSummary {
   std::string crash_reason;
   double crash_time_s = -1.0;
   int collisions = 0;
+  double state_cost = 0.0;    ///< LQR only: integral of x^T Q x
+  double control_cost = 0.0;  ///< LQR only: integral of u^T R u
 };
 
 struct RunSummary {

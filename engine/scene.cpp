@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "controllers/lqr.hpp"
 #include "drones/input_error.hpp"
 
 #ifndef DRONESIM_SOURCE_ROOT
@@ -130,6 +131,13 @@ Scene load_scene(const std::string& path) {
       d.fail(d.has("controller") ? "controller" : "model",
              "controller rate_hz (" + std::to_string(dd.controller.rate_hz) +
                  ") must divide the physics rate evenly");
+    }
+    if (dd.controller.type == ctrl::ControllerType::lqr) {
+      const ctrl::LqrDesign lqr = ctrl::design_hover_lqr(dd.model->vehicle(s.world.gravity), dd.controller.lqr);
+      if (!lqr.care.ok) {
+        d.fail(d.has("controller") ? "controller" : "model",
+               "LQR weights give no stabilizing Riccati solution (every mode needs a positive weight)");
+      }
     }
     s.drones.push_back(std::move(dd));
   }

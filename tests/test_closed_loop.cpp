@@ -184,3 +184,46 @@ TEST(ClosedLoop, CrazyflieHoldsAndSteps) {
   EXPECT_LT(error_of(w, cf), 0.05);
   EXPECT_FALSE(w.drone(cf).crashed);
 }
+
+namespace {
+/// LQR seed_quad 0.5 m off its setpoint (x and z), flown for 6 s; returns the run summary.
+RunSummary lqr_recovery(double gain_scale) {
+  Scene s = lesson("gust_rejection");
+  s.events.clear();
+  s.duration = 6.0;
+  DroneDesc& d = s.drones[0];
+  d.controller = d.model->controller;
+  d.controller.type = ctrl::ControllerType::lqr;
+  d.controller.lqr.gain_scale = gain_scale;
+  d.init.p_W = d.target + Eigen::Vector3d(0.5, 0.0, 0.0);
+  return run_scene(s, RunOptions{});
+}
+}  // namespace
+
+TEST(ClosedLoop, LqrHoverRecoversFromHalfAMetreOffset) {
+  const RunSummary r = lqr_recovery(1.0);
+  EXPECT_FALSE(r.drones[0].crashed);
+  EXPECT_LT(r.drones[0].tracking.final_error, 0.01);
+  EXPECT_EQ(r.drones[0].controller, "lqr");
+  EXPECT_GT(r.drones[0].state_cost, 0.0);
+  EXPECT_GT(r.drones[0].control_cost, 0.0);
+}
+
+TEST(ClosedLoop, LqrGainCostsLessThanHalfOrTripleOnTheRealSystem) {
+  const auto cost = [](const RunSummary& r) { return r.drones[0].state_cost + r.drones[0].control_cost; };
+  const double optimal = cost(lqr_recovery(1.0));
+  const double half = cost(lqr_recovery(0.5));
+  const double triple = cost(lqr_recovery(3.0));
+  EXPECT_LT(optimal, half);
+  EXPECT_LT(optimal, triple);
+}
+
+TEST(ClosedLoop, LqrAndPidBothTakeTheStep) {
+  const Scene s = lesson("lqr_vs_pid");
+  const RunSummary r = run_scene(s, RunOptions{});
+  for (const auto& d : r.drones) {
+    EXPECT_FALSE(d.crashed) << d.name;
+    EXPECT_LT(d.tracking.final_error, 0.05) << d.name;
+    EXPECT_TRUE(std::isfinite(d.step.overshoot_pct)) << d.name;
+  }
+}

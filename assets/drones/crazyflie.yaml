@@ -38,3 +38,8 @@ controller:
     tilt_limit: 0.6
     k_R: [7.78e-3, 7.78e-3, 7.86e-3]
     k_w: [6.67e-4, 6.67e-4, 1.35e-3]
+  # Hover LQR weights by Bryson's rule: 0.1 m, 0.5 m/s, 0.2 rad, 2 rad/s; inputs 0.1 N and
+  # 2e-3 N*m.
+  lqr:
+    q: [100, 100, 100, 4, 4, 4, 25, 25, 25, 0.25, 0.25, 0.25]
+    r: [100, 2.5e5, 2.5e5, 2.5e5]

@@ -40,3 +40,8 @@ controller:
     tilt_limit: 0.6           # rad
     k_R: [2.25, 2.25, 1.15]   # N*m/rad
     k_w: [0.24, 0.24, 0.23]   # N*m/(rad/s)
+  # Hover LQR weights by Bryson's rule (1 / acceptable deviation^2): 0.1 m, 0.5 m/s, 0.2 rad,
+  # 1 rad/s; inputs 5 N of thrust change and 0.5 N*m of torque.
+  lqr:
+    q: [100, 100, 100, 4, 4, 4, 25, 25, 25, 1, 1, 1]
+    r: [0.04, 4, 4, 4]

@@ -1,0 +1,76 @@
+#include "controllers/lqr.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "controllers/so3.hpp"
+
+namespace dronesim::ctrl {
+
+LqrDesign design_hover_lqr(const VehicleParams& vehicle, const LqrSettings& settings) {
+  LqrDesign d;
+  d.plant = hover_linearization(vehicle);
+  d.motor_states = vehicle.motor_tau > 0.0;
+  const int n = d.motor_states ? 16 : 12;
+  d.A = Eigen::MatrixXd::Zero(n, n);
+  d.B = Eigen::MatrixXd::Zero(n, 4);
+  d.Q = Eigen::MatrixXd::Zero(n, n);
+  d.A.topLeftCorner(12, 12) = d.plant.A;
+  d.Q.topLeftCorner(12, 12) = settings.q.asDiagonal();
+  d.R = settings.r.asDiagonal();
+  if (d.motor_states) {
+    d.A.block(0, 12, 12, 4) = d.plant.B;
+    d.A.bottomRightCorner(4, 4) = -Eigen::Matrix4d::Identity() / vehicle.motor_tau;
+    d.B.bottomRows(4) = Eigen::Matrix4d::Identity() / vehicle.motor_tau;
+  } else {
+    d.B.topRows(12) = d.plant.B;
+  }
+  d.care = solve_care(d.A, d.B, d.Q, d.R);
+  if (d.care.ok) d.K = settings.gain_scale * d.care.K;
+  return d;
+}
+
+LqrController::LqrController(const ControllerConfig& config, const VehicleParams& vehicle)
+    : Controller(config, vehicle) {
+  set_config(config);
+}
+
+void LqrController::set_config(const ControllerConfig& config) {
+  LqrDesign d = design_hover_lqr(vehicle_, config.lqr);
+  if (!d.care.ok) {
+    throw std::invalid_argument("LQR: no stabilizing Riccati solution for these weights (relative residual " +
+                                std::to_string(d.care.relative_residual) + "); is every mode penalised?");
+  }
+  config_ = config;
+  design_ = std::move(d);
+  lag_alpha_ = vehicle_.motor_tau > 0.0 ? 1.0 - std::exp(-1.0 / (config_.rate_hz * vehicle_.motor_tau)) : 1.0;
+}
+
+void LqrController::reset() {
+  diag_ = ControllerDiagnostics{};
+  saturated_ = false;
+  wrench_.setZero();
+}
+
+Wrench LqrController::update(const State& x, const Setpoint& sp) {
+  const Vector12 e = hover_error_state(x, sp.p_W, sp.v_W, sp.yaw);
+  Eigen::Vector4d u = -design_.K.leftCols(12) * e;
+  if (design_.motor_states) u -= design_.K.rightCols(4) * wrench_;
+  const double dt = 1.0 / config_.rate_hz;
+  diag_.state_cost += e.dot(design_.Q.topLeftCorner(12, 12) * e) * dt;
+  diag_.control_cost += u.dot(design_.R * u) * dt;
+  diag_.R_d = Eigen::AngleAxisd(sp.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  diag_.attitude_error = rotation_angle(x.q_WB.toRotationMatrix(), diag_.R_d);
+
+  Wrench w;
+  w.thrust = std::clamp(design_.plant.u0[0] + u[0], 0.0, vehicle_.max_thrust);
+  w.torque_B = u.tail<3>();
+  // The motors will produce this command after their lag: predict it for the next step.
+  const Eigen::Vector4d sent(w.thrust - design_.plant.u0[0], w.torque_B.x(), w.torque_B.y(), w.torque_B.z());
+  wrench_ += lag_alpha_ * (sent - wrench_);
+  return w;
+}
+
+}  // namespace dronesim::ctrl
