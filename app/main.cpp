@@ -12,6 +12,7 @@
 
 #include "drones/input_error.hpp"
 #include "engine/analyze.hpp"
+#include "engine/capture.hpp"
 #include "engine/runner.hpp"
 #include "engine/tuning.hpp"
 #include "engine/scene.hpp"
@@ -28,18 +29,38 @@ namespace {
   throw dronesim::InputError("command-line", 1, pos, flag, what);
 }
 
+struct FrameFlags {
+  std::string frames_dir;
+  std::string video;
+  double fps = 30.0;
+  std::string size = "640x480";
+};
+
 int run_command(const std::string& scene_file, std::optional<double> duration, std::optional<long long> seed,
-                std::string out_dir, int argc, char** argv) {
+                std::string out_dir, const FrameFlags& ff, int argc, char** argv) {
   if (duration && !(std::isfinite(*duration) && *duration > 0.0)) {
     flag_error(argc, argv, "--duration", "must be a positive number of seconds");
   }
   if (seed && *seed < 0) flag_error(argc, argv, "--seed", "must not be negative");
+  if (!(std::isfinite(ff.fps) && ff.fps > 0.0)) flag_error(argc, argv, "--fps", "must be a positive number of frames per second");
+  dronesim::RenderOptions render;
+  if (std::sscanf(ff.size.c_str(), "%dx%d", &render.width, &render.height) != 2 || render.width < 16 ||
+      render.height < 16 || render.width > 8192 || render.height > 8192) {
+    flag_error(argc, argv, "--size", "expected WxH between 16x16 and 8192x8192, e.g. 640x480");
+  }
+  if (!ff.video.empty() && !ff.video.ends_with(".mp4")) flag_error(argc, argv, "--video", "expected a file name ending in .mp4");
   const dronesim::Scene scene = dronesim::load_scene(scene_file);
   dronesim::RunOptions opt;
   opt.duration = duration;
   if (seed) opt.seed = static_cast<std::uint64_t>(*seed);
   opt.out_dir = out_dir.empty() ? "out/" + scene.name : out_dir;
   opt.progress = isatty(STDERR_FILENO) != 0;
+  std::unique_ptr<dronesim::FrameCapture> capture;
+  if (!ff.frames_dir.empty() || !ff.video.empty()) {
+    capture = std::make_unique<dronesim::FrameCapture>(scene, render, ff.frames_dir, ff.video, ff.fps);
+    opt.frames = capture.get();
+    opt.fps = ff.fps;
+  }
   const dronesim::RunSummary s = dronesim::run_scene(scene, opt);
   int crashed = 0;
   for (const auto& d : s.drones) crashed += d.crashed ? 1 : 0;
@@ -121,6 +142,11 @@ int main(int argc, char** argv) {
   run->add_option("--duration", duration, "simulated seconds (default: the scene's)");
   run->add_option("--out", out_dir, "output directory (default: out/<scene name>)");
   run->add_option("--seed", seed, "random seed (default: the scene's)");
+  FrameFlags frame_flags;
+  run->add_option("--frames", frame_flags.frames_dir, "write numbered PNG frames into this directory");
+  run->add_option("--fps", frame_flags.fps, "frames per second of simulated time (default 30)");
+  run->add_option("--size", frame_flags.size, "frame size WxH (default 640x480)");
+  run->add_option("--video", frame_flags.video, "write an MP4 video through ffmpeg");
 
   std::string analyze_input;
   std::vector<double> q_weights, r_weights;
@@ -148,7 +174,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return run_command(scene_file, duration, seed, out_dir, argc, argv);
+    if (*run) return run_command(scene_file, duration, seed, out_dir, frame_flags, argc, argv);
     if (*tune) return tune_command(scene_file, tune_drone, tune_axis, as_json, argc, argv);
     if (*analyze) return analyze_command(analyze_input, q_weights, r_weights, as_json, argc, argv);
   } catch (const dronesim::InputError& e) {

@@ -6,7 +6,7 @@
 namespace dronesim {
 
 Quadrotor::Quadrotor(const QuadrotorModel& model, const InitialState& init, double physics_dt)
-    : model_(&model), mixer_(model.mixer()) {
+    : model_(&model), mixer_(model.mixer()), dt_(physics_dt) {
   const Eigen::Vector3d& h = model.collision_half_extents;
   shape_ = std::make_unique<btBoxShape>(to_bt(h));
   // Bullet's default 4 cm margin would swallow a Crazyflie-sized box.
@@ -41,6 +41,7 @@ ctrl::State Quadrotor::state() const {
 void Quadrotor::update_motors() {
   const Eigen::Vector4d target = w_cmd_.cwiseMax(model_->w_min).cwiseMin(model_->w_max);
   w_ += motor_alpha_ * (target - w_);
+  angles_ -= model_->spins.cwiseProduct(w_) * dt_;
 }
 
 Eigen::Vector4d Quadrotor::rotor_wrench() const {

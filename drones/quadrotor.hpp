@@ -55,6 +55,9 @@ class Quadrotor {
 
   /// Body-frame thrust and torque of the rotors at their current speeds.
   Eigen::Vector4d rotor_wrench() const;
+  /// Propeller angles about body z, rad (unwrapped), for rendering: each turns against its
+  /// reaction torque, angle_i += -s_i w_i dt.
+  const Eigen::Vector4d& rotor_angles() const { return angles_; }
 
  private:
   const QuadrotorModel* model_;                   ///< parameters (owned by the scene)
@@ -64,6 +67,8 @@ class Quadrotor {
   Eigen::Vector4d w_ = Eigen::Vector4d::Zero();   ///< rotor speeds, rad/s
   Eigen::Vector4d w_cmd_ = Eigen::Vector4d::Zero();  ///< commanded rotor speeds, rad/s
   double motor_alpha_ = 1.0;                      ///< 1 - exp(-dt/tau)
+  double dt_ = 0.0;                               ///< physics step, s
+  Eigen::Vector4d angles_ = Eigen::Vector4d::Zero();  ///< propeller angles, rad
 };
 
 }  // namespace dronesim

@@ -83,10 +83,18 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const long progress_every = std::max(1L, total_ticks / 200);
+  // Frame k is drawn at the tick nearest k / fps; drawing only reads the world.
+  long frame_index = 0;
+  const auto frame_tick = [&](long k) { return std::llround(static_cast<double>(k) * scene.world.physics_hz / options.fps); };
+  const auto maybe_frame = [&] {
+    if (options.frames && world.tick() == frame_tick(frame_index)) options.frames->frame(world, frame_index++);
+  };
   log();
+  maybe_frame();
   for (long k = 0; k < total_ticks; ++k) {
     world.step();
     if (world.tick() % log_every == 0) log();
+    maybe_frame();
     if (options.progress && (k + 1) % progress_every == 0) {
       draw_progress(static_cast<double>(k + 1) / static_cast<double>(total_ticks), world.time() / std::max(1e-9, elapsed()));
     }
@@ -103,6 +111,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   summary.seed = seed;
   for (std::size_t i = 0; i < world.size(); ++i) summary.drones.push_back(summarise(world.drone(i), traces[i]));
 
+  if (options.frames) options.frames->finish();
   if (telemetry) {
     telemetry->commit();
     write_file_atomically(options.out_dir + "/summary.json", to_json(summary).dump(2) + "\n");

@@ -12,11 +12,23 @@
 
 namespace dronesim {
 
+class World;
+
+/// Receives the world at each frame time (rendering lives outside the engine library).
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  virtual void frame(const World& world, long index) = 0;
+  virtual void finish() = 0;  ///< after the last frame of a complete run
+};
+
 struct RunOptions {
   std::optional<double> duration;       ///< overrides the scene's, s
   std::optional<std::uint64_t> seed;    ///< overrides the scene's
   std::string out_dir;                  ///< where telemetry.csv and summary.json go ("" = none)
   bool progress = false;                ///< progress bar on stderr
+  FrameSink* frames = nullptr;          ///< rendered frames, if any
+  double fps = 30.0;                    ///< frame rate for `frames`, Hz
 };
 
 struct DroneSummary {

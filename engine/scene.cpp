@@ -172,7 +172,8 @@ Scene load_scene(const std::string& path) {
   }
 
   if (top.has("camera")) {
-    const YamlMap c = top.map("camera", {"mode", "position", "look_at", "follow", "distance", "fov_deg", "orbit_period"});
+    const YamlMap c = top.map("camera", {"mode", "position", "look_at", "follow", "distance", "fov_deg", "orbit_period",
+                                         "shadows", "targets", "trails", "trail_seconds", "wind_arrow"});
     CameraDesc& cam = s.camera;
     cam.mode = c.string("mode", cam.mode);
     if (cam.mode != "fixed" && cam.mode != "follow" && cam.mode != "orbit") {
@@ -186,6 +187,11 @@ Scene load_scene(const std::string& path) {
     cam.fov_deg = c.positive("fov_deg", cam.fov_deg);
     if (cam.fov_deg >= 179.0) c.fail("fov_deg", "must be below 179 degrees");
     cam.orbit_period = c.positive("orbit_period", cam.orbit_period);
+    cam.shadows = c.boolean("shadows", cam.shadows);
+    cam.targets = c.boolean("targets", cam.targets);
+    cam.trails = c.boolean("trails", cam.trails);
+    cam.trail_seconds = c.positive("trail_seconds", cam.trail_seconds);
+    cam.wind_arrow = c.boolean("wind_arrow", cam.wind_arrow);
   }
   return s;
 }

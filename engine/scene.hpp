@@ -58,6 +58,11 @@ struct CameraDesc {
   double distance = 3.0;                               ///< m (follow, orbit)
   double fov_deg = 60.0;                               ///< vertical field of view
   double orbit_period = 20.0;                          ///< s per turn (orbit)
+  bool shadows = true;                                 ///< drone shadows on the ground
+  bool targets = true;                                 ///< orange star at each setpoint
+  bool trails = false;                                 ///< recent positions as lines
+  double trail_seconds = 3.0;                          ///< trail length, s
+  bool wind_arrow = true;                              ///< an arrow along the wind, when there is wind
 };
 
 struct Scene {

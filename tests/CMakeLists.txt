@@ -22,3 +22,12 @@ dronesim_test(test_cli SOURCES test_cli.cpp LIBS dronesim_engine)
 add_dependencies(test_cli dronesim)
 dronesim_test(test_lqr SOURCES test_lqr.cpp LIBS dronesim_controllers)
 dronesim_test(test_tuning SOURCES test_tuning.cpp LIBS dronesim_engine)
+
+# Rendering through EGL (llvmpipe on CI). The goldens are compared, never skipped.
+dronesim_test(test_render SOURCES test_render.cpp LIBS dronesim_render)
+target_compile_definitions(test_render PRIVATE DRONESIM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+# Regenerates the goldens on purpose; look at tests/golden/*.png before committing them.
+add_custom_target(update-goldens
+  COMMAND ${CMAKE_COMMAND} -E env DRONESIM_UPDATE_GOLDENS=1 $<TARGET_FILE:test_render> --gtest_filter=Golden.*
+  DEPENDS test_render
+  COMMENT "Re-rendering tests/golden/*.png")

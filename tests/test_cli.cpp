@@ -81,3 +81,27 @@ TEST(Cli, UnwritableOutputIsARunTimeFailureWithNoPartialFile) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("dronesim: error:"), std::string::npos) << r.err;
 }
+
+TEST(Cli, FramesAreWrittenAndVideoWithoutFfmpegIsAClearError) {
+  dronesim::test::TempDir dir("cli_frames");
+  const std::string scene = dronesim::test::source_path("scenes/default.yaml");
+  const Result r = run_cli("run " + scene + " --duration 0.2 --fps 10 --size 160x120 --frames " + dir.str() +
+                               "/frames --out " + dir.str() + "/out",
+                           dir.str());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("OpenGL through"), std::string::npos) << r.err;  // vendor, renderer, version logged
+  EXPECT_TRUE(std::filesystem::exists(dir.str() + "/frames/frame_000000.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir.str() + "/frames/frame_000002.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/frames/frame_000003.png"));
+  // No ffmpeg on an empty PATH: one clear line, status 1, no video file.
+  const std::string video = dir.str() + "/v.mp4";
+  const std::string cmd = "PATH=/nonexistent " + std::string(DRONESIM_BINARY) + " run " + scene +
+                          " --duration 0.2 --video " + video + " --out " + dir.str() + "/out3 2>" + dir.str() + "/e.txt";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  EXPECT_NE(dronesim::test::read_file(dir.str() + "/e.txt").find("--video needs ffmpeg"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/out3/telemetry.csv"));
+  const Result bad = run_cli("run " + scene + " --size 12 --frames " + dir.str() + "/f2", dir.str());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--size: expected WxH"), std::string::npos) << bad.err;
+}

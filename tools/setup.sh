@@ -8,6 +8,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libbullet-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
+  libepoxy-dev libegl-dev libgl1-mesa-dri libassimp-dev libpng-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,39 @@
+// Frame capture for `dronesim run --frames DIR` (numbered PNGs) and `--video FILE` (raw frames
+// piped to ffmpeg, which must be on PATH). Owns the headless GL context and the renderer.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "engine/gl_context.hpp"
+#include "engine/renderer.hpp"
+#include "engine/runner.hpp"
+
+namespace dronesim {
+
+class FrameCapture final : public FrameSink {
+ public:
+  /// frames_dir or video_path may be empty. Throws std::runtime_error (no GL, no ffmpeg, I/O).
+  FrameCapture(const Scene& scene, const RenderOptions& options, std::string frames_dir, std::string video_path,
+               double fps);
+  ~FrameCapture() override;
+
+  void frame(const World& world, long index) override;
+  void finish() override;
+  const HeadlessGl& gl() const { return gl_; }
+
+ private:
+  const Scene* scene_;
+  HeadlessGl gl_;
+  Renderer renderer_;
+  std::string frames_dir_;
+  std::string video_path_;
+  std::string video_tmp_;
+  std::FILE* ffmpeg_ = nullptr;
+};
+
+/// The full path of `program` on PATH, or "" when it is not there.
+std::string find_on_path(const std::string& program);
+
+}  // namespace dronesim

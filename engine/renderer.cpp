@@ -1,0 +1,530 @@
+#include "engine/renderer.hpp"
+
+#include <epoxy/gl.h>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+#ifndef DRONESIM_SOURCE_ROOT
+#define DRONESIM_SOURCE_ROOT "."
+#endif
+
+namespace dronesim {
+namespace {
+
+using Mat4 = Eigen::Matrix4f;
+using Vec3 = Eigen::Vector3f;
+
+constexpr int kShadowSize = 2048;
+
+const char* kMeshVS = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_normal;
+uniform mat4 u_model, u_view_proj, u_light_vp;
+out vec3 v_normal; out vec3 v_world; out vec4 v_light;
+void main() {
+  vec4 w = u_model * vec4(a_pos, 1.0);
+  v_world = w.xyz;
+  v_normal = mat3(u_model) * a_normal;
+  v_light = u_light_vp * w;
+  gl_Position = u_view_proj * w;
+})";
+
+// Lambert + Blinn-Phong with a 3x3 PCF shadow lookup; `u_ground` switches to the grid.
+const char* kMeshFS = R"(#version 330 core
+in vec3 v_normal; in vec3 v_world; in vec4 v_light;
+uniform vec3 u_color, u_light_dir, u_eye;
+uniform float u_emissive;
+uniform int u_ground, u_shadows;
+uniform sampler2DShadow u_shadow_map;
+out vec4 frag;
+float shadow() {
+  if (u_shadows == 0) return 1.0;
+  vec3 p = v_light.xyz / v_light.w * 0.5 + 0.5;
+  if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
+  float s = 0.0;
+  vec2 texel = 1.0 / vec2(textureSize(u_shadow_map, 0));
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j) s += texture(u_shadow_map, vec3(p.xy + vec2(i, j) * texel, p.z - 0.0015));
+  return s / 9.0;
+}
+void main() {
+  vec3 n = normalize(v_normal);
+  vec3 to_eye = normalize(u_eye - v_world);
+  if (dot(n, to_eye) < 0.0) n = -n;  // two-sided: the meshes need no consistent winding
+  vec3 base = u_color;
+  if (u_ground == 1) {
+    vec2 g = v_world.xy;
+    vec2 f1 = abs(fract(g - 0.5) - 0.5) / fwidth(g);
+    vec2 f5 = abs(fract(g / 5.0 - 0.5) - 0.5) / fwidth(g / 5.0);
+    float line = 1.0 - min(min(f1.x, f1.y), 1.0);
+    float major = 1.0 - min(min(f5.x, f5.y), 1.0);
+    base = mix(base, vec3(0.35, 0.4, 0.35), 0.45 * line);
+    base = mix(base, vec3(0.25, 0.28, 0.25), 0.6 * major);
+    float fade = clamp(length(v_world.xy - u_eye.xy) / 60.0, 0.0, 1.0);
+    base = mix(base, vec3(0.72, 0.8, 0.86), fade * fade);
+  }
+  vec3 l = normalize(-u_light_dir);
+  float diffuse = max(dot(n, l), 0.0);
+  float spec = u_ground == 1 ? 0.0 : pow(max(dot(n, normalize(l + to_eye)), 0.0), 32.0) * 0.25;
+  float sh = shadow();
+  vec3 lit = base * (0.35 + 0.65 * diffuse * sh) + vec3(spec * sh);
+  frag = vec4(mix(lit, u_color, u_emissive), 1.0);
+})";
+
+const char* kDepthVS = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+uniform mat4 u_model, u_light_vp;
+void main() { gl_Position = u_light_vp * u_model * vec4(a_pos, 1.0); })";
+const char* kDepthFS = R"(#version 330 core
+void main() {})";
+
+const char* kSkyVS = R"(#version 330 core
+uniform mat4 u_inv_view_proj;
+out vec3 v_dir;
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+  vec4 far = u_inv_view_proj * vec4(p, 1.0, 1.0);
+  vec4 near = u_inv_view_proj * vec4(p, -1.0, 1.0);
+  v_dir = far.xyz / far.w - near.xyz / near.w;
+  gl_Position = vec4(p, 0.999999, 1.0);
+})";
+const char* kSkyFS = R"(#version 330 core
+in vec3 v_dir; out vec4 frag;
+void main() {
+  float h = clamp(normalize(v_dir).z, 0.0, 1.0);
+  frag = vec4(mix(vec3(0.78, 0.85, 0.92), vec3(0.32, 0.52, 0.82), pow(h, 0.6)), 1.0);
+})";
+
+const char* kLineVS = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+uniform mat4 u_view_proj;
+void main() { gl_Position = u_view_proj * vec4(a_pos, 1.0); })";
+const char* kLineFS = R"(#version 330 core
+uniform vec3 u_color; out vec4 frag;
+void main() { frag = vec4(u_color, 1.0); })";
+
+GLuint compile(GLenum type, const char* src) {
+  const GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("shader compile error: ") + log);
+  }
+  return s;
+}
+
+GLuint program(const char* vs, const char* fs) {
+  const GLuint p = glCreateProgram();
+  const GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    throw std::runtime_error(std::string("shader link error: ") + log);
+  }
+  return p;
+}
+
+struct MeshGpu {
+  GLuint vao = 0, vbo = 0;
+  GLsizei count = 0;
+};
+
+/// Loads every mesh of a file into one flat-shaded vertex buffer (position, normal).
+MeshGpu load_mesh(const std::string& path) {
+  Assimp::Importer importer;
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_GenNormals | aiProcess_JoinIdenticalVertices);
+  if (!scene || !scene->mNumMeshes) throw std::runtime_error("cannot load mesh " + path + ": " + importer.GetErrorString());
+  std::vector<float> data;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      const aiVector3D& a = mesh->mVertices[face.mIndices[0]];
+      const aiVector3D& b = mesh->mVertices[face.mIndices[1]];
+      const aiVector3D& c = mesh->mVertices[face.mIndices[2]];
+      aiVector3D n = (b - a) ^ (c - a);
+      n.Normalize();
+      for (const aiVector3D* v : {&a, &b, &c}) data.insert(data.end(), {v->x, v->y, v->z, n.x, n.y, n.z});
+    }
+  }
+  MeshGpu g;
+  g.count = static_cast<GLsizei>(data.size() / 6);
+  glGenVertexArrays(1, &g.vao);
+  glGenBuffers(1, &g.vbo);
+  glBindVertexArray(g.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+  return g;
+}
+
+Mat4 look_at(const Vec3& eye, const Vec3& target, const Vec3& up) {
+  const Vec3 f = (target - eye).normalized();
+  Vec3 s = f.cross(up);
+  if (s.norm() < 1e-6f) s = f.cross(Vec3::UnitY());
+  s.normalize();
+  const Vec3 u = s.cross(f);
+  Mat4 m = Mat4::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(eye);
+  m(1, 3) = -u.dot(eye);
+  m(2, 3) = f.dot(eye);
+  return m;
+}
+
+Mat4 perspective(float fov_y, float aspect, float near, float far) {
+  const float t = 1.0f / std::tan(fov_y / 2);
+  Mat4 m = Mat4::Zero();
+  m(0, 0) = t / aspect;
+  m(1, 1) = t;
+  m(2, 2) = (far + near) / (near - far);
+  m(2, 3) = 2 * far * near / (near - far);
+  m(3, 2) = -1;
+  return m;
+}
+
+Mat4 ortho(float half, float near, float far) {
+  Mat4 m = Mat4::Identity();
+  m(0, 0) = m(1, 1) = 1.0f / half;
+  m(2, 2) = -2.0f / (far - near);
+  m(2, 3) = -(far + near) / (far - near);
+  return m;
+}
+
+Mat4 transform(const Eigen::Matrix3f& R, const Vec3& t, const Vec3& scale) {
+  Mat4 m = Mat4::Identity();
+  m.block<3, 3>(0, 0) = R * scale.asDiagonal();
+  m.block<3, 1>(0, 3) = t;
+  return m;
+}
+
+}  // namespace
+
+struct Renderer::Gpu {
+  GLuint fbo = 0, color = 0, depth = 0;
+  GLuint shadow_fbo = 0, shadow_tex = 0;
+  GLuint mesh_prog = 0, depth_prog = 0, sky_prog = 0, line_prog = 0;
+  GLuint empty_vao = 0, line_vao = 0, line_vbo = 0;
+  MeshGpu body, arm, motor, prop, star, ground;
+};
+
+std::string default_mesh_dir() {
+  if (const char* env = std::getenv("DRONESIM_ASSETS")) return std::string(env) + "/meshes";
+  return std::string(DRONESIM_SOURCE_ROOT) + "/assets/meshes";
+}
+
+Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
+    : options_(options), gpu_(std::make_unique<Gpu>()) {
+  Gpu& g = *gpu_;
+  glGenFramebuffers(1, &g.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glGenRenderbuffers(1, &g.color);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, options.width, options.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.color);
+  glGenRenderbuffers(1, &g.depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, options.width, options.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("incomplete framebuffer");
+
+  glGenTextures(1, &g.shadow_tex);
+  glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowSize, kShadowSize, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+  glGenFramebuffers(1, &g.shadow_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, g.shadow_tex, 0);
+  glDrawBuffer(GL_NONE);
+  glReadBuffer(GL_NONE);
+
+  g.mesh_prog = program(kMeshVS, kMeshFS);
+  g.depth_prog = program(kDepthVS, kDepthFS);
+  g.sky_prog = program(kSkyVS, kSkyFS);
+  g.line_prog = program(kLineVS, kLineFS);
+  glGenVertexArrays(1, &g.empty_vao);
+  glGenVertexArrays(1, &g.line_vao);
+  glGenBuffers(1, &g.line_vbo);
+  glBindVertexArray(g.line_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(0);
+
+  g.body = load_mesh(mesh_dir + "/body.obj");
+  g.arm = load_mesh(mesh_dir + "/arm.obj");
+  g.motor = load_mesh(mesh_dir + "/motor.obj");
+  g.prop = load_mesh(mesh_dir + "/propeller.obj");
+  g.star = load_mesh(mesh_dir + "/star.obj");
+  // The ground: one big square at z = 0 (its grid is drawn by the shader).
+  {
+    const float s = 200.0f;
+    const float quad[] = {-s, -s, 0, 0, 0, 1, s, -s, 0, 0, 0, 1, s, s, 0, 0, 0, 1,
+                          -s, -s, 0, 0, 0, 1, s, s, 0, 0, 0, 1, -s, s, 0, 0, 0, 1};
+    MeshGpu& gr = g.ground;
+    gr.count = 6;
+    glGenVertexArrays(1, &gr.vao);
+    glGenBuffers(1, &gr.vbo);
+    glBindVertexArray(gr.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, gr.vbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+  }
+  glBindVertexArray(0);
+}
+
+Renderer::~Renderer() {
+  Gpu& g = *gpu_;
+  for (MeshGpu* m : {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.ground}) {
+    glDeleteBuffers(1, &m->vbo);
+    glDeleteVertexArrays(1, &m->vao);
+  }
+  glDeleteBuffers(1, &g.line_vbo);
+  glDeleteVertexArrays(1, &g.line_vao);
+  glDeleteVertexArrays(1, &g.empty_vao);
+  for (GLuint p : {g.mesh_prog, g.depth_prog, g.sky_prog, g.line_prog}) glDeleteProgram(p);
+  glDeleteTextures(1, &g.shadow_tex);
+  glDeleteFramebuffers(1, &g.shadow_fbo);
+  glDeleteRenderbuffers(1, &g.color);
+  glDeleteRenderbuffers(1, &g.depth);
+  glDeleteFramebuffers(1, &g.fbo);
+}
+
+void Renderer::remember_positions(const World& world, double keep_seconds) {
+  if (trails_.size() != world.size()) trails_.assign(world.size(), {});
+  if (world.time() == last_trail_time_) return;
+  last_trail_time_ = world.time();
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    auto& t = trails_[i];
+    t.push_back(world.drone(i).quad->state().p_W.cast<float>());
+    trail_times_.resize(world.size());
+    trail_times_[i].push_back(world.time());
+    while (!trail_times_[i].empty() && trail_times_[i].front() < world.time() - keep_seconds) {
+      trail_times_[i].pop_front();
+      t.pop_front();
+    }
+  }
+}
+
+Image Renderer::render(const World& world, const CameraDesc& cam) {
+  Gpu& g = *gpu_;
+  remember_positions(world, cam.trail_seconds);
+
+  // Camera.
+  Vec3 eye = cam.position.cast<float>(), target = cam.look_at.cast<float>();
+  if (cam.mode == "follow") {
+    const int i = world.scene().drone_index(cam.follow);
+    const ctrl::State s = world.drone(i >= 0 ? i : 0).quad->state();
+    const Eigen::Vector3d fwd = s.q_WB * Eigen::Vector3d::UnitX();
+    Eigen::Vector3d heading(fwd.x(), fwd.y(), 0.0);
+    heading = heading.norm() > 1e-6 ? Eigen::Vector3d(heading.normalized()) : Eigen::Vector3d::UnitX();
+    target = s.p_W.cast<float>();
+    eye = (s.p_W - cam.distance * heading + Eigen::Vector3d(0, 0, 0.35 * cam.distance)).cast<float>();
+  } else if (cam.mode == "orbit") {
+    const double a = 2.0 * M_PI * world.time() / cam.orbit_period;
+    eye = (cam.look_at + cam.distance * Eigen::Vector3d(std::cos(a), std::sin(a), 0.4)).cast<float>();
+  }
+  const float aspect = static_cast<float>(options_.width) / static_cast<float>(options_.height);
+  const Mat4 view_proj =
+      perspective(static_cast<float>(cam.fov_deg * M_PI / 180.0), aspect, 0.02f, 300.0f) * look_at(eye, target, Vec3::UnitZ());
+
+  // Light: a sun from above, its orthographic view covering every drone and target.
+  Vec3 lo = Vec3::Constant(1e9f), hi = Vec3::Constant(-1e9f);
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    for (const Eigen::Vector3d& p : {world.drone(i).quad->state().p_W, world.drone(i).setpoint.p_W}) {
+      lo = lo.cwiseMin(p.cast<float>());
+      hi = hi.cwiseMax(p.cast<float>());
+    }
+  }
+  lo.z() = std::min(lo.z(), 0.0f);
+  const Vec3 centre = 0.5f * (lo + hi);
+  const float radius = 0.5f * (hi - lo).norm() + 1.0f;
+  const Vec3 light_dir = Vec3(-0.25f, -0.18f, -1.0f).normalized();
+  const Mat4 light_vp = ortho(radius, 0.1f, 4.0f * radius + 20.0f) *
+                        look_at(centre - light_dir * (2.0f * radius + 10.0f), centre, Vec3::UnitY());
+
+  // Every drone part as (mesh, model matrix, colour, emissive).
+  struct Item {
+    const MeshGpu* mesh;
+    Mat4 model;
+    Vec3 color;
+    float emissive;
+  };
+  std::vector<Item> items;
+  items.reserve(world.size() * 14);
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    const DroneRuntime& d = world.drone(i);
+    const QuadrotorModel& m = d.quad->model();
+    const ctrl::State s = d.quad->state();
+    const Eigen::Matrix3f R = s.q_WB.toRotationMatrix().cast<float>();
+    const Vec3 p = s.p_W.cast<float>();
+    const float L = static_cast<float>(m.arm_length());
+    const Vec3 color = d.desc->color.cast<float>();
+    items.push_back({&g.body, transform(R, p, Vec3::Constant(L)), color, 0.0f});
+    for (int r = 0; r < 4; ++r) {
+      const Vec3 rp = m.rotor_positions.col(r).cast<float>();
+      const float yaw = std::atan2(rp.y(), rp.x());
+      const float len = rp.head<2>().norm();
+      const Eigen::Matrix3f Rz = Eigen::AngleAxisf(yaw, Vec3::UnitZ()).toRotationMatrix();
+      items.push_back({&g.arm, transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f});
+      const Vec3 pod = p + R * rp;
+      items.push_back({&g.motor, transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f});
+      const float angle = static_cast<float>(std::fmod(d.quad->rotor_angles()[r], 2.0 * M_PI));
+      const Eigen::Matrix3f Rp = R * Eigen::AngleAxisf(angle, Vec3::UnitZ()).toRotationMatrix();
+      const float pr = static_cast<float>(m.prop_radius);
+      const Vec3 prop_colour = m.spins[r] > 0 ? Vec3(0.08f, 0.08f, 0.1f) : Vec3(0.85f, 0.85f, 0.88f);
+      items.push_back({&g.prop, transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f});
+    }
+    if (cam.targets) {
+      // The star stands upright and turns to face the camera.
+      const Vec3 tp = d.setpoint.p_W.cast<float>();
+      const float face = std::atan2(eye.y() - tp.y(), eye.x() - tp.x()) + static_cast<float>(M_PI / 2);
+      const float size = std::max(0.06f, 0.45f * L);
+      items.push_back({&g.star, transform(Eigen::AngleAxisf(face, Vec3::UnitZ()).toRotationMatrix(), tp, Vec3::Constant(size)),
+                       Vec3(1.0f, 0.55f, 0.05f), 0.55f});
+    }
+  }
+
+  glEnable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+
+  // Shadow pass.
+  if (cam.shadows) {
+    glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
+    glViewport(0, 0, kShadowSize, kShadowSize);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glUseProgram(g.depth_prog);
+    glUniformMatrix4fv(glGetUniformLocation(g.depth_prog, "u_light_vp"), 1, GL_FALSE, light_vp.data());
+    for (const Item& it : items) {
+      if (it.emissive > 0.0f) continue;  // markers cast no shadow
+      glUniformMatrix4fv(glGetUniformLocation(g.depth_prog, "u_model"), 1, GL_FALSE, it.model.data());
+      glBindVertexArray(it.mesh->vao);
+      glDrawArrays(GL_TRIANGLES, 0, it.mesh->count);
+    }
+  }
+
+  // Main pass.
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glViewport(0, 0, options_.width, options_.height);
+  glClearColor(0.8f, 0.86f, 0.92f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  glUseProgram(g.sky_prog);
+  const Mat4 inv = view_proj.inverse();
+  glUniformMatrix4fv(glGetUniformLocation(g.sky_prog, "u_inv_view_proj"), 1, GL_FALSE, inv.data());
+  glDepthMask(GL_FALSE);
+  glBindVertexArray(g.empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDepthMask(GL_TRUE);
+
+  glUseProgram(g.mesh_prog);
+  const GLint u_model = glGetUniformLocation(g.mesh_prog, "u_model");
+  const GLint u_color = glGetUniformLocation(g.mesh_prog, "u_color");
+  const GLint u_emissive = glGetUniformLocation(g.mesh_prog, "u_emissive");
+  const GLint u_ground = glGetUniformLocation(g.mesh_prog, "u_ground");
+  glUniformMatrix4fv(glGetUniformLocation(g.mesh_prog, "u_view_proj"), 1, GL_FALSE, view_proj.data());
+  glUniformMatrix4fv(glGetUniformLocation(g.mesh_prog, "u_light_vp"), 1, GL_FALSE, light_vp.data());
+  glUniform3fv(glGetUniformLocation(g.mesh_prog, "u_light_dir"), 1, light_dir.data());
+  glUniform3fv(glGetUniformLocation(g.mesh_prog, "u_eye"), 1, eye.data());
+  glUniform1i(glGetUniformLocation(g.mesh_prog, "u_shadows"), cam.shadows ? 1 : 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
+  glUniform1i(glGetUniformLocation(g.mesh_prog, "u_shadow_map"), 0);
+
+  if (world.scene().world.ground) {
+    const Mat4 I = Mat4::Identity();
+    glUniformMatrix4fv(u_model, 1, GL_FALSE, I.data());
+    glUniform3f(u_color, 0.62f, 0.68f, 0.6f);
+    glUniform1f(u_emissive, 0.0f);
+    glUniform1i(u_ground, 1);
+    glBindVertexArray(g.ground.vao);
+    glDrawArrays(GL_TRIANGLES, 0, g.ground.count);
+  }
+  glUniform1i(u_ground, 0);
+  for (const Item& it : items) {
+    glUniformMatrix4fv(u_model, 1, GL_FALSE, it.model.data());
+    glUniform3fv(u_color, 1, it.color.data());
+    glUniform1f(u_emissive, it.emissive);
+    glBindVertexArray(it.mesh->vao);
+    glDrawArrays(GL_TRIANGLES, 0, it.mesh->count);
+  }
+
+  // Trails and the wind arrow.
+  glUseProgram(g.line_prog);
+  glUniformMatrix4fv(glGetUniformLocation(g.line_prog, "u_view_proj"), 1, GL_FALSE, view_proj.data());
+  const GLint u_line_color = glGetUniformLocation(g.line_prog, "u_color");
+  glBindVertexArray(g.line_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
+  const auto draw_lines = [&](const std::vector<float>& pts, GLenum mode, const Vec3& color) {
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(), GL_STREAM_DRAW);
+    glUniform3fv(u_line_color, 1, color.data());
+    glDrawArrays(mode, 0, static_cast<GLsizei>(pts.size() / 3));
+  };
+  if (cam.trails) {
+    for (std::size_t i = 0; i < trails_.size(); ++i) {
+      if (trails_[i].size() < 2) continue;
+      std::vector<float> pts;
+      for (const Vec3& p : trails_[i]) pts.insert(pts.end(), {p.x(), p.y(), p.z()});
+      draw_lines(pts, GL_LINE_STRIP, world.drone(i).desc->color.cast<float>() * 0.8f);
+    }
+  }
+  const Vec3 wind = world.wind().cast<float>();
+  if (cam.wind_arrow && wind.norm() > 1e-3f) {
+    // From the look-at point, 0.3 m per m/s, with a two-line head.
+    const Vec3 a = target + Vec3(0, 0, 0.8f), b = a + 0.3f * wind;
+    const Vec3 back = -(b - a).normalized() * 0.2f;
+    const Vec3 side = (b - a).normalized().cross(Vec3::UnitZ()) * 0.1f;
+    draw_lines({a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), b.x(), b.y(), b.z(), b.x() + back.x() + side.x(),
+                b.y() + back.y() + side.y(), b.z() + back.z(), b.x(), b.y(), b.z(), b.x() + back.x() - side.x(),
+                b.y() + back.y() - side.y(), b.z() + back.z()},
+               GL_LINES, Vec3(0.1f, 0.3f, 0.8f));
+  }
+
+  // Read back, bottom row first in GL, so flip.
+  Image img(options_.width, options_.height);
+  std::vector<std::uint8_t> raw(static_cast<std::size_t>(options_.width) * options_.height * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, options_.width, options_.height, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
+  for (int y = 0; y < options_.height; ++y) {
+    const std::uint8_t* src = &raw[static_cast<std::size_t>(options_.height - 1 - y) * options_.width * 4];
+    std::uint8_t* dst = img.at(0, y);
+    for (int x = 0; x < options_.width; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+  return img;
+}
+
+}  // namespace dronesim

@@ -1,0 +1,185 @@
+// Rendering and image regression: goldens rendered for real through EGL (Mesa llvmpipe on CI;
+// no GL context is a failure, never a skip), the comparator's own behaviour, determinism, and
+// capture leaving the simulation untouched.
+//
+// Refresh goldens on purpose: DRONESIM_UPDATE_GOLDENS=1 ctest --test-dir build -R Golden
+// (or `cmake --build build --target update-goldens`), then look at tests/golden/*.png.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+#include "engine/capture.hpp"
+#include "engine/gl_context.hpp"
+#include "engine/image.hpp"
+#include "engine/renderer.hpp"
+#include "engine/runner.hpp"
+#include "engine/world.hpp"
+#include "support.hpp"
+
+using namespace dronesim;
+
+namespace {
+
+const std::string kOutDir = DRONESIM_TEST_OUTPUT;
+
+/// One GL context and renderer for the whole test program.
+struct Gl {
+  HeadlessGl context;
+  Renderer renderer{RenderOptions{400, 300}, default_mesh_dir()};
+};
+Gl& gl() {
+  static Gl instance;
+  return instance;
+}
+
+/// Flies a scene for its duration and renders its last instant.
+Image render_scene(Scene s, const std::function<void(World&)>& before = {}) {
+  World w(s, 0);
+  if (before) before(w);
+  const long ticks = std::lround(s.duration * s.world.physics_hz);
+  for (long k = 0; k < ticks; ++k) w.step();
+  return gl().renderer.render(w, s.camera);
+}
+
+Scene golden_scene(const std::string& name) { return load_scene(test::source_path("tests/scenes/render_" + name + ".yaml")); }
+
+/// Compares against tests/golden/NAME.png; on failure writes actual, expected and diff beside
+/// the test output and says where. A missing golden fails and leaves the candidate there.
+void expect_matches_golden(const std::string& name, const Image& actual) {
+  const std::string golden = test::source_path("tests/golden/" + name + ".png");
+  std::filesystem::create_directories(kOutDir);
+  const char* update = std::getenv("DRONESIM_UPDATE_GOLDENS");
+  if (update && std::string(update) == "1") {
+    write_png(golden, actual);
+    std::printf("updated golden %s\n", golden.c_str());
+    return;
+  }
+  const std::string base = kOutDir + "/" + name;
+  if (!std::filesystem::exists(golden)) {
+    write_png(base + "_actual.png", actual);
+    ADD_FAILURE() << "no golden " << golden << "; candidate written to " << base
+                  << "_actual.png (look at it, then set DRONESIM_UPDATE_GOLDENS=1 to accept)";
+    return;
+  }
+  const Image expected = read_png(golden);
+  const CompareResult r = compare_images(actual, expected);
+  if (!r.pass) {
+    write_png(base + "_actual.png", actual);
+    write_png(base + "_expected.png", expected);
+    if (r.same_size) write_png(base + "_diff.png", r.diff);
+    ADD_FAILURE() << name << ": " << r.failing << " pixels (" << 100.0 * r.fail_fraction
+                  << " %) differ; see " << base << "_{actual,expected,diff}.png";
+  }
+}
+
+}  // namespace
+
+TEST(Render, HeadlessContextIsOpenGl33) {
+  const std::string d = gl().context.describe();
+  std::printf("%s\n", d.c_str());
+  EXPECT_FALSE(gl().context.platform().empty());
+}
+
+TEST(Golden, SingleDroneHoveringSideView) { expect_matches_golden("hover_side", render_scene(golden_scene("hover_side"))); }
+TEST(Golden, TiltedDroneInFlight) { expect_matches_golden("tilted_flight", render_scene(golden_scene("tilted_flight"))); }
+TEST(Golden, SwarmOfNineFromAbove) { expect_matches_golden("swarm_top", render_scene(golden_scene("swarm_top"))); }
+TEST(Golden, CloseUpPropellersAndTargetStar) { expect_matches_golden("closeup", render_scene(golden_scene("closeup"))); }
+
+TEST(Render, SameSceneSameTimeGivesByteIdenticalPng) {
+  const std::string a = kOutDir + "/determinism_a.png", b = kOutDir + "/determinism_b.png";
+  std::filesystem::create_directories(kOutDir);
+  write_png(a, render_scene(golden_scene("swarm_top")));
+  write_png(b, render_scene(golden_scene("swarm_top")));
+  const std::string da = test::read_file(a);
+  EXPECT_GT(da.size(), 1000u);
+  EXPECT_EQ(da, test::read_file(b));
+}
+
+TEST(Render, TheDroneIsReallyDrawnInItsColour) {
+  // The hover scene's drone is red-orange (0.9, 0.3, 0.2): some pixels must be strongly red,
+  // and none of the background is.
+  const Image img = render_scene(golden_scene("hover_side"));
+  int red = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const auto* p = img.at(x, y);
+      red += (p[0] > 120 && p[0] > 2 * p[1] && p[0] > 2 * p[2]) ? 1 : 0;
+    }
+  }
+  EXPECT_GT(red, 50);
+}
+
+// The comparator, on real renders.
+TEST(Comparator, IdenticalImagesPass) {
+  const Image a = render_scene(golden_scene("closeup"));
+  const CompareResult r = compare_images(a, a);
+  EXPECT_TRUE(r.pass);
+  EXPECT_EQ(r.failing, 0);
+}
+
+TEST(Comparator, OnePixelChangePasses) {
+  const Image a = render_scene(golden_scene("closeup"));
+  Image b = a;
+  std::uint8_t* p = b.at(200, 150);
+  p[0] = static_cast<std::uint8_t>(255 - p[0]);
+  p[1] = static_cast<std::uint8_t>(255 - p[1]);
+  const CompareResult r = compare_images(b, a);
+  EXPECT_TRUE(r.pass);
+  EXPECT_LE(r.failing, 1);
+}
+
+TEST(Comparator, MovedDroneFails) {
+  const Image a = render_scene(golden_scene("hover_side"));
+  Scene moved = golden_scene("hover_side");
+  moved.drones[0].init.p_W.x() += 0.15;
+  moved.drones[0].target.x() += 0.15;
+  EXPECT_FALSE(compare_images(render_scene(moved), a).pass);
+}
+
+TEST(Comparator, ChangedColourFails) {
+  const Image a = render_scene(golden_scene("hover_side"));
+  Scene recoloured = golden_scene("hover_side");
+  recoloured.drones[0].color = {0.2, 0.3, 0.9};
+  EXPECT_FALSE(compare_images(render_scene(recoloured), a).pass);
+}
+
+TEST(Comparator, MissingShadowFails) {
+  const Image a = render_scene(golden_scene("swarm_top"));
+  Scene unshadowed = golden_scene("swarm_top");
+  unshadowed.camera.shadows = false;
+  EXPECT_FALSE(compare_images(render_scene(unshadowed), a).pass);
+}
+
+TEST(Comparator, DifferentSizeFails) {
+  EXPECT_FALSE(compare_images(Image(10, 10), Image(10, 11)).pass);
+}
+
+namespace {
+/// Counts the frames it is given, rendering each (what capture does, without files).
+struct RenderingSink final : FrameSink {
+  long frames = 0;
+  void frame(const World& world, long) override {
+    gl().renderer.render(world, world.scene().camera);
+    ++frames;
+  }
+  void finish() override {}
+};
+}  // namespace
+
+TEST(Capture, FramesDoNotChangeTheSimulation) {
+  test::TempDir plain("cap_plain"), framed("cap_framed");
+  const Scene s = load_scene(test::source_path("scenes/gust_rejection.yaml"));
+  RunOptions o;
+  o.duration = 2.0;
+  o.out_dir = plain.str();
+  run_scene(s, o);
+  RenderingSink sink;
+  o.out_dir = framed.str();
+  o.frames = &sink;
+  o.fps = 15.0;
+  run_scene(s, o);
+  EXPECT_EQ(sink.frames, 31);  // t = 0, 1/15, ..., 2
+  EXPECT_EQ(test::read_file(plain.str() + "/telemetry.csv"), test::read_file(framed.str() + "/telemetry.csv"));
+}
