@@ -31,6 +31,10 @@ const char* to_string(ControllerType type) {
   return "?";
 }
 
+double ControllerDiagnostics::attitude_error(const Eigen::Quaterniond& q_WB) const {
+  return rotation_angle(q_WB.toRotationMatrix(), R_d);
+}
+
 Wrench OpenLoopController::update(const State& /*x*/, const Setpoint& /*sp*/) {
   return Wrench{vehicle_.mass * vehicle_.gravity, Eigen::Vector3d::Zero()};
 }
@@ -70,7 +74,6 @@ Wrench CascadedController::update(const State& x, const Setpoint& sp) {
   }
   diag_.R_d = target_.R_d;
   diag_.integral = position_.integral();
-  diag_.attitude_error = rotation_angle(R, target_.R_d);
   return out;
 }
 

@@ -49,9 +49,12 @@ struct ControllerConfig {
 struct ControllerDiagnostics {
   Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();  ///< desired attitude
   Eigen::Vector3d integral = Eigen::Vector3d::Zero(); ///< position I terms, N
-  double attitude_error = 0.0;                        ///< angle between R and R_d, rad
   double state_cost = 0.0;                            ///< LQR: integral of x^T Q x so far
   double control_cost = 0.0;                          ///< LQR: integral of u^T R u so far
+
+  /// Angle between an attitude and the last desired one, rad (computed on demand: it is only
+  /// needed when logging, not on every control step).
+  double attitude_error(const Eigen::Quaterniond& q_WB) const;
 };
 
 class Controller {

@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "controllers/so3.hpp"
 
 namespace dronesim::ctrl {
 
@@ -62,7 +61,6 @@ Wrench LqrController::update(const State& x, const Setpoint& sp) {
   diag_.state_cost += e.dot(design_.Q.topLeftCorner(12, 12) * e) * dt;
   diag_.control_cost += u.dot(design_.R * u) * dt;
   diag_.R_d = Eigen::AngleAxisd(sp.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  diag_.attitude_error = rotation_angle(x.q_WB.toRotationMatrix(), diag_.R_d);
 
   Wrench w;
   w.thrust = std::clamp(design_.plant.u0[0] + u[0], 0.0, vehicle_.max_thrust);

@@ -43,6 +43,14 @@ bool Mixer::thrust_window(const Eigen::Vector4d& u, double& lo, double& hi) cons
 
 Allocation Mixer::allocate(const Eigen::Vector4d& wrench) const {
   Allocation out;
+  // The common case: the exact inverse already fits every rotor.
+  const Eigen::Vector4d exact = F_inv_ * wrench;
+  if ((exact.array() >= u_min_).all() && (exact.array() <= u_max_).all()) {
+    out.u = exact;
+    out.w_cmd = speeds_from_u(exact);
+    out.achieved = wrench;
+    return out;
+  }
   const Eigen::Vector4d u_thrust = thrust_dir_ * wrench[0];
   const Eigen::Vector4d u_rp = F_inv_.col(1) * wrench[1] + F_inv_.col(2) * wrench[2];
   const Eigen::Vector4d u_yaw = F_inv_.col(3) * wrench[3];

@@ -5,14 +5,17 @@
 
 namespace dronesim {
 
-Quadrotor::Quadrotor(const QuadrotorModel& model, const InitialState& init, double physics_dt)
-    : model_(&model), mixer_(model.mixer()), dt_(physics_dt) {
+std::unique_ptr<btBoxShape> make_collision_shape(const QuadrotorModel& model) {
   const Eigen::Vector3d& h = model.collision_half_extents;
-  shape_ = std::make_unique<btBoxShape>(to_bt(h));
+  auto shape = std::make_unique<btBoxShape>(to_bt(h));
   // Bullet's default 4 cm margin would swallow a Crazyflie-sized box.
-  shape_->setMargin(std::min(0.01, 0.25 * h.minCoeff()));
+  shape->setMargin(std::min(0.01, 0.25 * h.minCoeff()));
+  return shape;
+}
 
-  btRigidBody::btRigidBodyConstructionInfo info(model.mass, nullptr, shape_.get(), to_bt(model.inertia));
+Quadrotor::Quadrotor(const QuadrotorModel& model, btCollisionShape* shape, const InitialState& init, double physics_dt)
+    : model_(&model), mixer_(model.mixer()), dt_(physics_dt) {
+  btRigidBody::btRigidBodyConstructionInfo info(model.mass, nullptr, shape, to_bt(model.inertia));
   info.m_startWorldTransform = btTransform(to_bt(init.q_WB.normalized()), to_bt(init.p_W));
   info.m_linearDamping = 0.0;
   info.m_angularDamping = 0.0;

@@ -28,9 +28,14 @@ struct InitialState {
   double rotor_speed = -1.0;  ///< initial rotor speed, rad/s (< 0: hover speed)
 };
 
+/// The model's collision box, with a margin small enough for a Crazyflie-sized box. One shape
+/// serves every drone of a model (Bullet shapes are shareable; fewer cache lines per step).
+std::unique_ptr<btBoxShape> make_collision_shape(const QuadrotorModel& model);
+
 class Quadrotor {
  public:
-  Quadrotor(const QuadrotorModel& model, const InitialState& init, double physics_dt);
+  /// `shape` (from make_collision_shape) must outlive the drone.
+  Quadrotor(const QuadrotorModel& model, btCollisionShape* shape, const InitialState& init, double physics_dt);
   Quadrotor(const Quadrotor&) = delete;
   Quadrotor& operator=(const Quadrotor&) = delete;
 
@@ -62,7 +67,6 @@ class Quadrotor {
  private:
   const QuadrotorModel* model_;                   ///< parameters (owned by the scene)
   Mixer mixer_;                                   ///< allocation for this airframe
-  std::unique_ptr<btBoxShape> shape_;             ///< collision box
   std::unique_ptr<btRigidBody> body_;             ///< the rigid body
   Eigen::Vector4d w_ = Eigen::Vector4d::Zero();   ///< rotor speeds, rad/s
   Eigen::Vector4d w_cmd_ = Eigen::Vector4d::Zero();  ///< commanded rotor speeds, rad/s

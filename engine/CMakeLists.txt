@@ -2,6 +2,7 @@
 add_library(dronesim_engine
   scene.cpp
   world.cpp
+  parallel.cpp
   telemetry.cpp
   runner.cpp
   analyze.cpp
@@ -9,7 +10,8 @@ add_library(dronesim_engine
 )
 target_include_directories(dronesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(dronesim_engine PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")
-target_link_libraries(dronesim_engine PUBLIC dronesim_drones nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(dronesim_engine PUBLIC dronesim_drones nlohmann_json::nlohmann_json Threads::Threads)
 
 # Rendering: kept apart so that `dronesim run` without frames needs no GL at run time.
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)

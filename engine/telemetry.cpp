@@ -57,7 +57,7 @@ void TelemetryWriter::write(const World& world) {
     for (int k = 0; k < 4; ++k) put(d.quad->rotor_speeds()[k]);
     put(d.last_wrench.thrust);
     for (int k = 0; k < 3; ++k) put(d.last_wrench.torque_B[k]);
-    put(d.controller->diagnostics().attitude_error);
+    put(d.controller->diagnostics().attitude_error(s.q_WB));
     put(d.last_saturated ? "1" : "0");
     buffer_ += d.crashed ? "1\n" : "0\n";
   }

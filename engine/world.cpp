@@ -1,6 +1,8 @@
 #include "engine/world.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <thread>
 
 namespace dronesim {
 namespace {
@@ -13,12 +15,18 @@ double standard_normal(std::mt19937_64& rng) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
-bool finite_state(const ctrl::State& s) {
-  return s.p_W.allFinite() && s.v_W.allFinite() && s.q_WB.coeffs().allFinite() && s.w_B.allFinite();
+/// Checks the body's own numbers (no conversion to a State: this runs every step for every drone).
+bool finite_body(const btRigidBody& b) {
+  const btTransform& T = b.getWorldTransform();
+  double sum = 0.0;
+  for (int r = 0; r < 3; ++r) sum += T.getBasis()[r].x() + T.getBasis()[r].y() + T.getBasis()[r].z();
+  const btVector3 v = T.getOrigin() + b.getLinearVelocity() + b.getAngularVelocity();
+  return std::isfinite(sum + v.x() + v.y() + v.z());
 }
 
 constexpr double kRunawayDistance = 1e5;  // m
 constexpr double kRunawaySpeed = 1e3;     // m/s
+constexpr std::size_t kParallelFrom = 512;  // drones
 
 }  // namespace
 
@@ -33,8 +41,12 @@ World::World(const Scene& scene, std::uint64_t seed)
   dynamics_->setGravity(btVector3(0, 0, -scene.world.gravity));
 
   if (scene.world.ground) {
-    ground_shape_ = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), 0.0);
+    // A 4 km slab whose top face is z = 0 rather than a btStaticPlaneShape: the plane's infinite
+    // bounding box overlaps every drone in the broadphase, so each airborne drone would cost a
+    // narrow-phase test per step; the slab's box only meets drones near the ground.
+    ground_shape_ = std::make_unique<btBoxShape>(btVector3(2000.0, 2000.0, 1.0));
     btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, ground_shape_.get());
+    info.m_startWorldTransform.setOrigin(btVector3(0.0, 0.0, -1.0));
     info.m_friction = 0.8;
     ground_ = std::make_unique<btRigidBody>(info);
     ground_->setUserIndex(-1);
@@ -42,11 +54,17 @@ World::World(const Scene& scene, std::uint64_t seed)
   }
 
   drones_.reserve(scene.drones.size());
+  std::map<const QuadrotorModel*, btBoxShape*> shape_of;
   for (std::size_t i = 0; i < scene.drones.size(); ++i) {
     const DroneDesc& d = scene.drones[i];
+    btBoxShape*& shape = shape_of[d.model.get()];
+    if (!shape) {
+      shapes_.push_back(make_collision_shape(*d.model));
+      shape = shapes_.back().get();
+    }
     DroneRuntime r;
     r.desc = &d;
-    r.quad = std::make_unique<Quadrotor>(*d.model, d.init, dt_);
+    r.quad = std::make_unique<Quadrotor>(*d.model, shape, d.init, dt_);
     r.quad->body().setUserIndex(static_cast<int>(i));
     r.controller = ctrl::make_controller(d.controller, d.model->vehicle(scene.world.gravity));
     r.control_every = std::lround(scene.world.physics_hz / d.controller.rate_hz);
@@ -56,6 +74,11 @@ World::World(const Scene& scene, std::uint64_t seed)
     dynamics_->addRigidBody(&r.quad->body());
     drones_.push_back(std::move(r));
   }
+
+  // Threads pay off only when the per-drone work outweighs waking them (measured: ~500 drones).
+  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  if (const char* env = std::getenv("DRONESIM_THREADS")) threads = static_cast<unsigned>(std::max(1, std::atoi(env)));
+  if (threads > 1 && drones_.size() >= kParallelFrom) pool_ = std::make_unique<ParallelFor>(threads);
 }
 
 World::~World() {
@@ -105,41 +128,53 @@ void World::mark_crashed(DroneRuntime& d, const std::string& why) {
   d.quad->set_rotor_commands(Eigen::Vector4d::Zero());
 }
 
+bool World::advance(std::size_t i) {
+  DroneRuntime& d = drones_[i];
+  Quadrotor& q = *d.quad;
+  const btRigidBody& b = q.body();
+  const bool finite = finite_body(b);
+  if (!finite || b.getWorldTransform().getOrigin().length2() > kRunawayDistance * kRunawayDistance ||
+      b.getLinearVelocity().length2() > kRunawaySpeed * kRunawaySpeed) {
+    mark_crashed(d, finite ? "diverged (runaway state)" : "diverged (non-finite state)");
+    return false;
+  }
+  if (!d.crashed && tick_ % d.control_every == 0) {
+    d.last_wrench = d.controller->update(q.state(), d.setpoint);
+    const Allocation a = q.mixer().allocate(d.last_wrench.as_vector());
+    d.last_saturated = a.saturated;
+    d.controller->report_saturation(a.saturated);
+    q.set_rotor_commands(a.w_cmd);
+  }
+  q.update_motors();
+  const bool pushing = tick_ < d.push_until_tick;
+  q.apply_forces(wind_, pushing ? d.push_force : Eigen::Vector3d::Zero());
+  v_before_[i] = to_eigen(b.getLinearVelocity());
+  return true;
+}
+
 void World::step() {
   fire_events();
   update_wind();
 
   v_before_.resize(drones_.size());
-  for (std::size_t i = 0; i < drones_.size(); ++i) {
-    DroneRuntime& d = drones_[i];
-    if (!d.in_world) continue;
-    Quadrotor& q = *d.quad;
-    if (!d.crashed && tick_ % d.control_every == 0) {
-      d.last_wrench = d.controller->update(q.state(), d.setpoint);
-      const Allocation a = q.mixer().allocate(d.last_wrench.as_vector());
-      d.last_saturated = a.saturated;
-      d.controller->report_saturation(a.saturated);
-      q.set_rotor_commands(a.w_cmd);
+  diverged_.assign(drones_.size(), 0);
+  const auto chunk = [this](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      if (drones_[i].in_world) diverged_[i] = advance(i) ? 0 : 1;
     }
-    q.update_motors();
-    const bool pushing = tick_ < d.push_until_tick;
-    q.apply_forces(wind_, pushing ? d.push_force : Eigen::Vector3d::Zero());
-    v_before_[i] = to_eigen(q.body().getLinearVelocity());
+  };
+  if (pool_) pool_->run(drones_.size(), chunk);
+  else chunk(0, drones_.size());
+  // Leaving the Bullet world is not thread-safe: done here, in index order.
+  for (std::size_t i = 0; i < drones_.size(); ++i) {
+    if (!diverged_[i]) continue;
+    dynamics_->removeRigidBody(&drones_[i].quad->body());
+    drones_[i].in_world = false;
   }
 
   // maxSubSteps = 0: exactly one step of dt_, no interpolation, forces cleared afterwards.
   dynamics_->stepSimulation(dt_, 0);
   ++tick_;
-
-  for (auto& d : drones_) {
-    if (!d.in_world) continue;
-    const ctrl::State s = d.quad->state();
-    if (!finite_state(s) || s.p_W.norm() > kRunawayDistance || s.v_W.norm() > kRunawaySpeed) {
-      mark_crashed(d, finite_state(s) ? "diverged (runaway state)" : "diverged (non-finite state)");
-      dynamics_->removeRigidBody(&d.quad->body());
-      d.in_world = false;
-    }
-  }
   check_contacts();
 }
 

@@ -6,11 +6,14 @@
 //   3. motors follow their commands (first-order lag), rotor forces, drag and pushes are put on
 //      the body once;
 //   4. Bullet advances exactly one fixed step (it clears the forces afterwards);
-//   5. crashes (hard ground impact, non-finite or runaway state) and drone-drone contacts are
-//      recorded. A crashed drone's motors stop; a diverged one leaves the Bullet world. The
-//      rest fly on.
+//   5. crashes (hard ground impact) and drone-drone contacts are recorded. A non-finite or
+//      runaway state is caught at the start of the next step, before any controller reads it.
+//      A crashed drone's motors stop; a diverged one leaves the Bullet world. The rest fly on.
+// Steps 2-3 touch only each drone's own data, so with many drones they are split over the
+// available cores (DRONESIM_THREADS overrides the count); results are identical either way.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <random>
 #include <set>
@@ -22,6 +25,7 @@
 
 #include "controllers/controller.hpp"
 #include "drones/quadrotor.hpp"
+#include "engine/parallel.hpp"
 #include "engine/scene.hpp"
 
 namespace dronesim {
@@ -55,6 +59,7 @@ class World {
   World& operator=(const World&) = delete;
 
   void step();
+  unsigned threads() const { return pool_ ? pool_->threads() : 1; }
 
   double time() const { return static_cast<double>(tick_) * dt_; }
   long tick() const { return tick_; }
@@ -75,6 +80,8 @@ class World {
   void update_wind();
   void check_contacts();
   void mark_crashed(DroneRuntime& d, const std::string& why);
+  /// Steps 2-3 for one drone; returns false when its state diverged (to be removed).
+  bool advance(std::size_t i);
 
   const Scene* scene_;
   double dt_;
@@ -92,10 +99,13 @@ class World {
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics_;
   std::unique_ptr<btCollisionShape> ground_shape_;
   std::unique_ptr<btRigidBody> ground_;
+  std::vector<std::unique_ptr<btBoxShape>> shapes_;  ///< one collision shape per model
 
   std::vector<DroneRuntime> drones_;
   std::set<std::pair<int, int>> touching_;  ///< drone pairs in contact after the last step
   std::vector<Eigen::Vector3d> v_before_;   ///< velocities before the step, for impact speeds
+  std::vector<char> diverged_;              ///< per drone, set by advance()
+  std::unique_ptr<ParallelFor> pool_;       ///< worker threads, for large swarms only
 };
 
 }  // namespace dronesim

@@ -104,10 +104,12 @@ TEST(ClosedLoop, FlipRecoveryGeometricWithinOneDegreeInFiveSeconds) {
   double worst_geo = 0.0;
   double last_bad_geo = 0.0, last_bad_eul = 0.0;
   fly(w, [&](const World& world) {
-    const double a = world.drone(geo).controller->diagnostics().attitude_error;
+    const double a = world.drone(geo).controller->diagnostics().attitude_error(world.drone(geo).quad->state().q_WB);
     if (world.time() >= 5.0) worst_geo = std::max(worst_geo, std::max(a, tilt_of(world, geo) - 0.02));
     if (a > 1.0 * M_PI / 180) last_bad_geo = world.time();
-    if (world.drone(eul).controller->diagnostics().attitude_error > 1.0 * M_PI / 180) last_bad_eul = world.time();
+    if (world.drone(eul).controller->diagnostics().attitude_error(world.drone(eul).quad->state().q_WB) > 1.0 * M_PI / 180) {
+      last_bad_eul = world.time();
+    }
   });
   EXPECT_LT(worst_geo, 1.0 * M_PI / 180);
   EXPECT_FALSE(w.drone(geo).crashed);
@@ -124,7 +126,9 @@ TEST(ClosedLoop, GeometricRecoversFromNearlyInvertedAboutAnyHorizontalAxis) {
     World w(s, 0);
     double worst = 0.0;
     fly(w, [&](const World& world) {
-      if (world.time() >= 5.0) worst = std::max(worst, world.drone(0).controller->diagnostics().attitude_error);
+      if (world.time() >= 5.0) {
+        worst = std::max(worst, world.drone(0).controller->diagnostics().attitude_error(world.drone(0).quad->state().q_WB));
+      }
     });
     EXPECT_LT(worst, 1.0 * M_PI / 180) << "axis azimuth " << az_deg;
     EXPECT_FALSE(w.drone(0).crashed) << "axis azimuth " << az_deg;

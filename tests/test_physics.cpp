@@ -36,9 +36,11 @@ struct BareWorld {
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::unique_ptr<btBoxShape> shape;
   Quadrotor quad;
   double dt;
-  BareWorld(const QuadrotorModel& m, const InitialState& init, double g, double dt_) : quad(m, init, dt_), dt(dt_) {
+  BareWorld(const QuadrotorModel& m, const InitialState& init, double g, double dt_)
+      : shape(make_collision_shape(m)), quad(m, shape.get(), init, dt_), dt(dt_) {
     world.setGravity(btVector3(0, 0, -g));
     world.addRigidBody(&quad.body());
   }
@@ -182,4 +184,34 @@ TEST(Physics, TwoRunsGiveByteIdenticalTelemetry) {
   EXPECT_GT(ta.size(), 10000u);
   EXPECT_EQ(ta, test::read_file(b.str() + "/telemetry.csv"));
   EXPECT_NE(ta, test::read_file(c.str() + "/telemetry.csv"));  // another seed, other gusts
+}
+
+TEST(Physics, ThreadedStepsAreBitIdenticalToSerialOnes) {
+  // GIVEN a swarm large enough to be split over threads, with pushes and target changes
+  Scene s;
+  auto m = seed_model();
+  for (int i = 0; i < 600; ++i) {
+    s.drones.push_back(drone("d" + std::to_string(i), m, {2.0 * (i % 25), 2.0 * (i / 25), 2.0},
+                             ctrl::ControllerType::cascaded));
+    s.drones.back().target += Eigen::Vector3d(0.3, -0.2, 0.1);
+  }
+  const auto fly = [&](const char* threads) {
+    setenv("DRONESIM_THREADS", threads, 1);
+    World w(s, 0);
+    unsetenv("DRONESIM_THREADS");
+    for (int k = 0; k < 300; ++k) w.step();
+    std::vector<double> out;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      const ctrl::State st = w.drone(i).quad->state();
+      out.insert(out.end(), {st.p_W.x(), st.p_W.y(), st.p_W.z(), st.q_WB.w(), st.q_WB.x(), st.w_B.z()});
+    }
+    return std::make_pair(w.threads(), out);
+  };
+  // WHEN flown with one thread and with two
+  const auto [t1, serial] = fly("1");
+  const auto [t2, threaded] = fly("2");
+  // THEN the states agree to the last bit
+  EXPECT_EQ(t1, 1u);
+  EXPECT_EQ(t2, 2u);
+  EXPECT_EQ(serial, threaded);
 }

@@ -1,0 +1,233 @@
+// dronesim benchmarks (Google Benchmark). Not part of the test run.
+//   build/bench/dronesim_bench                      Google Benchmark's own output
+//   build/bench/dronesim_bench --markdown           plus the README table (ratios from this run)
+// Every case reports us per drone-step ("us_per_drone_step") and the real-time factor ("rtf").
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/gl_context.hpp"
+#include "engine/renderer.hpp"
+#include "engine/scene.hpp"
+#include "engine/telemetry.hpp"
+#include "engine/world.hpp"
+
+#ifndef DRONESIM_SOURCE_ROOT
+#define DRONESIM_SOURCE_ROOT "."
+#endif
+
+namespace {
+
+using namespace dronesim;
+
+std::shared_ptr<const QuadrotorModel> seed_model() {
+  static auto m = std::make_shared<const QuadrotorModel>(
+      load_model(std::string(DRONESIM_SOURCE_ROOT) + "/assets/drones/seed_quad.yaml"));
+  return m;
+}
+
+/// N seed_quads on a grid 2 m apart (no contacts), hovering with the cascaded controller.
+Scene swarm(int n, double physics_hz, double control_hz, double position_hz) {
+  Scene s;
+  s.name = "bench";
+  s.world.physics_hz = physics_hz;
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  for (int i = 0; i < n; ++i) {
+    DroneDesc d;
+    d.name = "d" + std::to_string(i);
+    d.model = seed_model();
+    d.init.p_W = {2.0 * (i % side), 2.0 * (i / side), 2.0};
+    d.target = d.init.p_W + Eigen::Vector3d(0.1, 0.0, 0.0);  // a small step keeps every loop busy
+    d.controller = d.model->controller;
+    d.controller.rate_hz = control_hz;
+    d.controller.position_rate_hz = position_hz;
+    s.drones.push_back(std::move(d));
+  }
+  return s;
+}
+
+void report(benchmark::State& state, long drone_steps, double sim_seconds_per_iter) {
+  const double us_per = 1e6 / static_cast<double>(drone_steps);
+  state.counters["us_per_drone_step"] =
+      benchmark::Counter(static_cast<double>(drone_steps) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_drone_step"] = benchmark::Counter(
+      static_cast<double>(drone_steps) * static_cast<double>(state.iterations()) / 1e6,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["rtf"] = benchmark::Counter(sim_seconds_per_iter * static_cast<double>(state.iterations()),
+                                             benchmark::Counter::kIsRate);
+  (void)us_per;
+}
+
+/// The floor: raw Bullet, N bare boxes (same shape, mass, inertia), four forces each per step.
+void BM_RawBullet(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, -9.81));
+  // The same ground as the simulator's (a slab with its top at z = 0).
+  btBoxShape ground_shape(btVector3(2000, 2000, 1));
+  btRigidBody::btRigidBodyConstructionInfo ground_info(0, nullptr, &ground_shape);
+  ground_info.m_startWorldTransform.setOrigin(btVector3(0, 0, -1));
+  btRigidBody ground(ground_info);
+  world.addRigidBody(&ground);
+  btBoxShape shape(btVector3(0.3, 0.3, 0.05));
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  for (int i = 0; i < n; ++i) {
+    btRigidBody::btRigidBodyConstructionInfo info(1.0, nullptr, &shape, btVector3(0.01, 0.01, 0.018));
+    info.m_startWorldTransform.setOrigin(btVector3(2.0 * (i % side), 2.0 * (i / side), 2.0));
+    bodies.push_back(std::make_unique<btRigidBody>(info));
+    bodies.back()->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(bodies.back().get());
+  }
+  const btVector3 arms[4] = {{-0.25, 0, 0}, {0, -0.25, 0}, {0.25, 0, 0}, {0, 0.25, 0}};
+  const int steps = 100;
+  for (auto _ : state) {
+    for (int k = 0; k < steps; ++k) {
+      for (auto& b : bodies) {
+        const btMatrix3x3& R = b->getWorldTransform().getBasis();
+        const btVector3 up = R.getColumn(2) * 2.4525;
+        for (const btVector3& a : arms) b->applyForce(up, R * a);
+      }
+      world.stepSimulation(1e-3, 0);
+    }
+  }
+  report(state, static_cast<long>(steps) * n, steps * 1e-3);
+  for (auto& b : bodies) world.removeRigidBody(b.get());
+  world.removeRigidBody(&ground);
+}
+
+/// The full simulator: rotors, motor lag, drag, wind, cascaded control at its rates.
+void full_sim(benchmark::State& state, double physics_hz, double control_hz, double position_hz, bool telemetry) {
+  const int n = static_cast<int>(state.range(0));
+  Scene s = swarm(n, physics_hz, control_hz, position_hz);
+  s.world.wind.velocity = {1.0, 0.0, 0.0};
+  World w(s, 0);
+  std::unique_ptr<TelemetryWriter> log;
+  const std::string path = (std::filesystem::temp_directory_path() / "dronesim_bench_telemetry.csv").string();
+  if (telemetry) log = std::make_unique<TelemetryWriter>(path);
+  const long log_every = std::lround(physics_hz / 100.0);
+  const int steps = static_cast<int>(std::lround(0.1 * physics_hz));
+  for (int k = 0; k < steps; ++k) w.step();  // warm up past the first transients
+  for (auto _ : state) {
+    for (int k = 0; k < steps; ++k) {
+      w.step();
+      if (log && w.tick() % log_every == 0) log->write(w);
+    }
+  }
+  report(state, static_cast<long>(steps) * n, steps / physics_hz);
+  log.reset();
+  std::filesystem::remove(path + ".tmp");
+}
+
+void BM_Full(benchmark::State& state) { full_sim(state, 1000, 500, 250, false); }
+void BM_FullTelemetry(benchmark::State& state) { full_sim(state, 1000, 500, 250, true); }
+// gym-pybullet-drones' defaults: 240 Hz physics, 48 Hz control (here both loops at 48 Hz).
+void BM_FullGymRates(benchmark::State& state) { full_sim(state, 240, 48, 48, false); }
+
+void BM_LoadScene1000(benchmark::State& state) {
+  const std::string path = (std::filesystem::temp_directory_path() / "dronesim_bench_scene.yaml").string();
+  {
+    std::ofstream out(path);
+    out << "name: load\nduration: 1\ndrones:\n";
+    for (int i = 0; i < 1000; ++i) {
+      out << "  - {name: d" << i << ", model: " << DRONESIM_SOURCE_ROOT << "/assets/drones/seed_quad.yaml, position: ["
+          << 2 * (i % 32) << ", " << 2 * (i / 32) << ", 2], controller: {type: cascaded, gains: {kp: [12, 12, 12]}}}\n";
+    }
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(load_scene(path));
+  std::filesystem::remove(path);
+}
+
+void BM_Render640x480(benchmark::State& state) {
+  static std::unique_ptr<HeadlessGl> gl;
+  try {
+    if (!gl) gl = std::make_unique<HeadlessGl>();
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const int n = static_cast<int>(state.range(0));
+  Scene s = swarm(n, 1000, 500, 250);
+  s.camera.position = {-6, -6, 8};
+  s.camera.look_at = {std::sqrt(n) , std::sqrt(n), 0};
+  World w(s, 0);
+  Renderer r(RenderOptions{640, 480}, default_mesh_dir());
+  for (auto _ : state) benchmark::DoNotOptimize(r.render(w, s.camera));
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+/// Collects results for the Markdown table while the console reporter prints as usual.
+class TableReporter : public benchmark::ConsoleReporter {
+ public:
+  struct Row {
+    double us = 0, rtf = 0, fps = 0, ms = 0;
+  };
+  std::map<std::string, Row> rows;
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      Row row;
+      const auto get = [&](const char* k) { return r.counters.count(k) ? static_cast<double>(r.counters.at(k)) : 0.0; };
+      row.us = get("us_per_drone_step");
+      row.rtf = get("rtf");
+      row.fps = get("fps");
+      row.ms = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond ? 1.0 : r.time_unit == benchmark::kMicrosecond ? 1e-3 : 1e-6);
+      rows[r.benchmark_name()] = row;
+    }
+  }
+};
+
+}  // namespace
+
+BENCHMARK(BM_RawBullet)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Full)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FullTelemetry)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FullGymRates)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LoadScene1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Render640x480)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+int main(int argc, char** argv) {
+  bool markdown = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--markdown") == 0) markdown = true;
+    else args.push_back(argv[i]);
+  }
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  TableReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  if (!markdown) return 0;
+  const auto& R = reporter.rows;
+  const auto at = [&](const std::string& k) { return R.count(k) ? R.at(k) : TableReporter::Row{}; };
+  std::printf("\n| drones | raw Bullet µs/drone-step | full µs/drone-step | full / raw | full RTF | + telemetry µs | gym rates (240/48 Hz) RTF |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int n_drones : {1, 10, 100, 1000, 10000}) {
+    const std::string a = "/" + std::to_string(n_drones) + "/real_time";
+    const auto raw = at("BM_RawBullet" + a), full = at("BM_Full" + a), tel = at("BM_FullTelemetry" + a),
+               gym = at("BM_FullGymRates" + a);
+    std::printf("| %d | %.3f | %.3f | %.2f | %.1f | %s | %s |\n", n_drones, raw.us, full.us, raw.us > 0 ? full.us / raw.us : 0.0,
+                full.rtf, tel.us > 0 ? std::to_string(tel.us).substr(0, 5).c_str() : "—",
+                gym.rtf > 0 ? std::to_string(static_cast<long>(gym.rtf)).c_str() : "—");
+  }
+  std::printf("\nScene loading, 1000 drones: %.1f ms\n", at("BM_LoadScene1000/real_time").ms);
+  std::printf("Off-screen rendering 640x480: ");
+  for (int n_drones : {1, 10, 100}) {
+    std::printf("%d drones %.1f fps%s", n_drones, at("BM_Render640x480/" + std::to_string(n_drones) + "/real_time").fps,
+                n_drones == 100 ? "\n" : ", ");
+  }
+  return 0;
+}
