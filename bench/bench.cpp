@@ -1,6 +1,7 @@
 // dronesim benchmarks (Google Benchmark). Not part of the test run.
 //   build/bench/dronesim_bench                      Google Benchmark's own output
 //   build/bench/dronesim_bench --markdown           plus the README table (ratios from this run)
+//   ... --markdown --benchmark_repetitions=3        the table from the medians (what README shows)
 // Every case reports us per drone-step ("us_per_drone_step") and the real-time factor ("rtf").
 #include <benchmark/benchmark.h>
 
@@ -54,17 +55,13 @@ Scene swarm(int n, double physics_hz, double control_hz, double position_hz) {
   return s;
 }
 
+/// us_per_drone_step: wall time / (drone-steps / 1e6); rtf: simulated seconds per wall second.
 void report(benchmark::State& state, long drone_steps, double sim_seconds_per_iter) {
-  const double us_per = 1e6 / static_cast<double>(drone_steps);
-  state.counters["us_per_drone_step"] =
-      benchmark::Counter(static_cast<double>(drone_steps) * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["us_per_drone_step"] = benchmark::Counter(
       static_cast<double>(drone_steps) * static_cast<double>(state.iterations()) / 1e6,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["rtf"] = benchmark::Counter(sim_seconds_per_iter * static_cast<double>(state.iterations()),
                                              benchmark::Counter::kIsRate);
-  (void)us_per;
 }
 
 /// The floor: raw Bullet, N bare boxes (same shape, mass, inertia), four forces each per step.
@@ -179,13 +176,15 @@ class TableReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
+      // With --benchmark_repetitions the table takes the median.
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
       Row row;
       const auto get = [&](const char* k) { return r.counters.count(k) ? static_cast<double>(r.counters.at(k)) : 0.0; };
       row.us = get("us_per_drone_step");
       row.rtf = get("rtf");
       row.fps = get("fps");
       row.ms = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond ? 1.0 : r.time_unit == benchmark::kMicrosecond ? 1e-3 : 1e-6);
-      rows[r.benchmark_name()] = row;
+      rows[r.run_name.str()] = row;
     }
   }
 };

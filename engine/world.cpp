@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <thread>
 
 namespace dronesim {
 namespace {
@@ -75,8 +74,10 @@ World::World(const Scene& scene, std::uint64_t seed)
     drones_.push_back(std::move(r));
   }
 
-  // Threads pay off only when the per-drone work outweighs waking them (measured: ~500 drones).
-  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  // Opt-in (DRONESIM_THREADS=N): on the 2-core machines measured (README, Performance) Bullet's
+  // single-threaded step is ~70 % of the time and waking a worker costs about as much as it
+  // saves, so one thread is the default.
+  unsigned threads = 1;
   if (const char* env = std::getenv("DRONESIM_THREADS")) threads = static_cast<unsigned>(std::max(1, std::atoi(env)));
   if (threads > 1 && drones_.size() >= kParallelFrom) pool_ = std::make_unique<ParallelFor>(threads);
 }

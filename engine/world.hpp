@@ -9,8 +9,8 @@
 //   5. crashes (hard ground impact) and drone-drone contacts are recorded. A non-finite or
 //      runaway state is caught at the start of the next step, before any controller reads it.
 //      A crashed drone's motors stop; a diverged one leaves the Bullet world. The rest fly on.
-// Steps 2-3 touch only each drone's own data, so with many drones they are split over the
-// available cores (DRONESIM_THREADS overrides the count); results are identical either way.
+// Steps 2-3 touch only each drone's own data, so with DRONESIM_THREADS=N (and 512 drones or more)
+// they are split over N threads; results are bit-identical either way (tested).
 #pragma once
 
 #include <map>
