@@ -64,46 +64,82 @@ void report(benchmark::State& state, long drone_steps, double sim_seconds_per_it
                                              benchmark::Counter::kIsRate);
 }
 
-/// The floor: raw Bullet, N bare boxes (same shape, mass, inertia), four forces each per step.
-void BM_RawBullet(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
+/// The floor: raw Bullet, N bare boxes (same shape, mass, inertia, ground), four forces each per step.
+struct RawWorld {
   btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
+  btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(btVector3(0, 0, -9.81));
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   // The same ground as the simulator's (a slab with its top at z = 0).
-  btBoxShape ground_shape(btVector3(2000, 2000, 1));
-  btRigidBody::btRigidBodyConstructionInfo ground_info(0, nullptr, &ground_shape);
-  ground_info.m_startWorldTransform.setOrigin(btVector3(0, 0, -1));
-  btRigidBody ground(ground_info);
-  world.addRigidBody(&ground);
-  btBoxShape shape(btVector3(0.3, 0.3, 0.05));
+  btBoxShape ground_shape{btVector3(2000, 2000, 1)};
+  std::unique_ptr<btRigidBody> ground;
+  btBoxShape shape{btVector3(0.3, 0.3, 0.05)};
   std::vector<std::unique_ptr<btRigidBody>> bodies;
-  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
-  for (int i = 0; i < n; ++i) {
-    btRigidBody::btRigidBodyConstructionInfo info(1.0, nullptr, &shape, btVector3(0.01, 0.01, 0.018));
-    info.m_startWorldTransform.setOrigin(btVector3(2.0 * (i % side), 2.0 * (i / side), 2.0));
-    bodies.push_back(std::make_unique<btRigidBody>(info));
-    bodies.back()->setActivationState(DISABLE_DEACTIVATION);
-    world.addRigidBody(bodies.back().get());
-  }
-  const btVector3 arms[4] = {{-0.25, 0, 0}, {0, -0.25, 0}, {0.25, 0, 0}, {0, 0.25, 0}};
-  const int steps = 100;
-  for (auto _ : state) {
-    for (int k = 0; k < steps; ++k) {
-      for (auto& b : bodies) {
-        const btMatrix3x3& R = b->getWorldTransform().getBasis();
-        const btVector3 up = R.getColumn(2) * 2.4525;
-        for (const btVector3& a : arms) b->applyForce(up, R * a);
-      }
-      world.stepSimulation(1e-3, 0);
+
+  explicit RawWorld(int n) {
+    world.setGravity(btVector3(0, 0, -9.81));
+    btRigidBody::btRigidBodyConstructionInfo ground_info(0, nullptr, &ground_shape);
+    ground_info.m_startWorldTransform.setOrigin(btVector3(0, 0, -1));
+    ground = std::make_unique<btRigidBody>(ground_info);
+    world.addRigidBody(ground.get());
+    const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+    for (int i = 0; i < n; ++i) {
+      btRigidBody::btRigidBodyConstructionInfo info(1.0, nullptr, &shape, btVector3(0.01, 0.01, 0.018));
+      info.m_startWorldTransform.setOrigin(btVector3(2.0 * (i % side), 2.0 * (i / side), 2.0));
+      bodies.push_back(std::make_unique<btRigidBody>(info));
+      bodies.back()->setActivationState(DISABLE_DEACTIVATION);
+      world.addRigidBody(bodies.back().get());
     }
   }
+  ~RawWorld() {
+    for (auto& b : bodies) world.removeRigidBody(b.get());
+    world.removeRigidBody(ground.get());
+  }
+  void step() {
+    static const btVector3 arms[4] = {{-0.25, 0, 0}, {0, -0.25, 0}, {0.25, 0, 0}, {0, 0.25, 0}};
+    for (auto& b : bodies) {
+      const btMatrix3x3& R = b->getWorldTransform().getBasis();
+      const btVector3 up = R.getColumn(2) * 2.4525;
+      for (const btVector3& a : arms) b->applyForce(up, R * a);
+    }
+    world.stepSimulation(1e-3, 0);
+  }
+};
+
+void BM_RawBullet(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  RawWorld raw(n);
+  const int steps = 100;
+  for (auto _ : state) {
+    for (int k = 0; k < steps; ++k) raw.step();
+  }
   report(state, static_cast<long>(steps) * n, steps * 1e-3);
-  for (auto& b : bodies) world.removeRigidBody(b.get());
-  world.removeRigidBody(&ground);
+}
+
+/// Full over floor, timed in alternating slices of 10 steps each so that the machine's drifts
+/// in speed (shared, noisy hosts) fall on both alike.
+void BM_FullOverRaw(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  RawWorld raw(n);
+  Scene s = swarm(n, 1000, 500, 250);
+  s.world.wind.velocity = {1.0, 0.0, 0.0};
+  World full(s, 0);
+  double t_raw = 0.0, t_full = 0.0;
+  using clock = std::chrono::steady_clock;
+  for (auto _ : state) {
+    auto t0 = clock::now();
+    for (int k = 0; k < 10; ++k) raw.step();
+    auto t1 = clock::now();
+    for (int k = 0; k < 10; ++k) full.step();
+    auto t2 = clock::now();
+    t_raw += std::chrono::duration<double>(t1 - t0).count();
+    t_full += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double drone_steps = 10.0 * n * static_cast<double>(state.iterations());
+  state.counters["raw_us"] = 1e6 * t_raw / drone_steps;
+  state.counters["full_us"] = 1e6 * t_full / drone_steps;
+  state.counters["ratio"] = t_full / t_raw;
 }
 
 /// The full simulator: rotors, motor lag, drag, wind, cascaded control at its rates.
@@ -170,7 +206,7 @@ void BM_Render640x480(benchmark::State& state) {
 class TableReporter : public benchmark::ConsoleReporter {
  public:
   struct Row {
-    double us = 0, rtf = 0, fps = 0, ms = 0;
+    double us = 0, rtf = 0, fps = 0, ms = 0, raw_us = 0, full_us = 0, ratio = 0;
   };
   std::map<std::string, Row> rows;
   void ReportRuns(const std::vector<Run>& runs) override {
@@ -183,6 +219,9 @@ class TableReporter : public benchmark::ConsoleReporter {
       row.us = get("us_per_drone_step");
       row.rtf = get("rtf");
       row.fps = get("fps");
+      row.raw_us = get("raw_us");
+      row.full_us = get("full_us");
+      row.ratio = get("ratio");
       row.ms = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond ? 1.0 : r.time_unit == benchmark::kMicrosecond ? 1e-3 : 1e-6);
       rows[r.run_name.str()] = row;
     }
@@ -192,6 +231,7 @@ class TableReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 BENCHMARK(BM_RawBullet)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FullOverRaw)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Full)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullTelemetry)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullGymRates)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -212,15 +252,21 @@ int main(int argc, char** argv) {
   if (!markdown) return 0;
   const auto& R = reporter.rows;
   const auto at = [&](const std::string& k) { return R.count(k) ? R.at(k) : TableReporter::Row{}; };
-  std::printf("\n| drones | raw Bullet µs/drone-step | full µs/drone-step | full / raw | full RTF | + telemetry µs | gym rates (240/48 Hz) RTF |\n");
+  std::printf("\n| drones | raw Bullet µs/drone-step | full µs/drone-step | full / raw (paired) | full RTF | with telemetry µs/drone-step | gym rates (240/48 Hz) RTF |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int n_drones : {1, 10, 100, 1000, 10000}) {
     const std::string a = "/" + std::to_string(n_drones) + "/real_time";
-    const auto raw = at("BM_RawBullet" + a), full = at("BM_Full" + a), tel = at("BM_FullTelemetry" + a),
+    const auto pair = at("BM_FullOverRaw" + a), full = at("BM_Full" + a), tel = at("BM_FullTelemetry" + a),
                gym = at("BM_FullGymRates" + a);
-    std::printf("| %d | %.3f | %.3f | %.2f | %.1f | %s | %s |\n", n_drones, raw.us, full.us, raw.us > 0 ? full.us / raw.us : 0.0,
-                full.rtf, tel.us > 0 ? std::to_string(tel.us).substr(0, 5).c_str() : "—",
-                gym.rtf > 0 ? std::to_string(static_cast<long>(gym.rtf)).c_str() : "—");
+    const auto cell = [](double v, const char* fmt) {
+      char buf[32];
+      if (v <= 0) return std::string("—");
+      std::snprintf(buf, sizeof buf, fmt, v);
+      return std::string(buf);
+    };
+    std::printf("| %d | %s | %s | %s | %s | %s | %s |\n", n_drones, cell(pair.raw_us, "%.3f").c_str(),
+                cell(pair.full_us, "%.3f").c_str(), cell(pair.ratio, "%.2f").c_str(), cell(full.rtf, "%.1f").c_str(),
+                cell(tel.us, "%.3f").c_str(), cell(gym.rtf, "%.0f").c_str());
   }
   std::printf("\nScene loading, 1000 drones: %.1f ms\n", at("BM_LoadScene1000/real_time").ms);
   std::printf("Off-screen rendering 640x480: ");

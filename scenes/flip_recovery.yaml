@@ -22,4 +22,4 @@ drones:
     orientation: [0.0174524, 0.0, 0.9998477, 0.0]
     controller: {type: cascaded, attitude: euler}
     color: [0.85, 0.25, 0.2]
-camera: {mode: fixed, position: [-8, 0, 10], look_at: [0, 0, 10]}
+camera: {mode: fixed, position: [-3.8, 0, 11.8], look_at: [0, 0, 10.9], fov_deg: 50}
