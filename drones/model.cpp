@@ -13,7 +13,7 @@ double QuadrotorModel::arm_length() const {
   return sum / 4.0;
 }
 
-double QuadrotorModel::hover_speed() const { return std::sqrt(mass * 9.81 / (4.0 * c_f)); }
+double QuadrotorModel::hover_speed(double gravity) const { return std::sqrt(mass * gravity / (4.0 * c_f)); }
 
 ctrl::VehicleParams QuadrotorModel::vehicle(double gravity) const {
   ctrl::VehicleParams v;
@@ -22,7 +22,7 @@ ctrl::VehicleParams QuadrotorModel::vehicle(double gravity) const {
   v.gravity = gravity;
   v.max_thrust = max_thrust();
   // Rotor-induced drag scales with the sum of rotor speeds; at hover that sum is 4 w_hover.
-  v.drag = drag_linear + drag_rotor * 4.0 * std::sqrt(mass * gravity / (4.0 * c_f));
+  v.drag = drag_linear + drag_rotor * 4.0 * hover_speed(gravity);
   // Linearised, u_i = w_i^2 follows its command with the motor's own time constant, and so does
   // the wrench Fbar u.
   v.motor_tau = motor_tau;

@@ -36,7 +36,7 @@ struct QuadrotorModel {
 
   double arm_length() const;   ///< mean distance of the rotors from the COM in the xy plane, m
   double max_thrust() const { return 4.0 * c_f * w_max * w_max; }
-  double hover_speed() const;  ///< rotor speed when each rotor carries m g / 4, rad/s
+  double hover_speed(double gravity = 9.81) const;  ///< rotor speed when each rotor carries m g / 4, rad/s
   Mixer mixer() const { return Mixer(rotor_positions, spins, c_f, c_d, w_min, w_max); }
   ctrl::VehicleParams vehicle(double gravity) const;
 };

@@ -25,7 +25,7 @@ struct InitialState {
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< attitude
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();             ///< m/s
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();             ///< rad/s
-  double rotor_speed = -1.0;  ///< initial rotor speed, rad/s (< 0: hover speed)
+  double rotor_speed = -1.0;  ///< initial rotor speed, rad/s (< 0: hover speed at g = 9.81; World uses its own g)
 };
 
 /// The model's collision box, with a margin small enough for a Crazyflie-sized box. One shape

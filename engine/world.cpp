@@ -63,7 +63,9 @@ World::World(const Scene& scene, std::uint64_t seed)
     }
     DroneRuntime r;
     r.desc = &d;
-    r.quad = std::make_unique<Quadrotor>(*d.model, shape, d.init, dt_);
+    InitialState init = d.init;
+    if (init.rotor_speed < 0.0) init.rotor_speed = d.model->hover_speed(scene.world.gravity);
+    r.quad = std::make_unique<Quadrotor>(*d.model, shape, init, dt_);
     r.quad->body().setUserIndex(static_cast<int>(i));
     r.controller = ctrl::make_controller(d.controller, d.model->vehicle(scene.world.gravity));
     r.control_every = std::lround(scene.world.physics_hz / d.controller.rate_hz);
