@@ -60,7 +60,13 @@ void CascadedController::reset() {
 Wrench CascadedController::update(const State& x, const Setpoint& sp) {
   const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
   if (inner_steps_ % outer_every_ == 0) {
-    target_ = position_.update(x, sp, outer_every_ / config_.rate_hz, saturated_);
+    const double dt_outer = outer_every_ / config_.rate_hz;
+    const Eigen::Matrix3d R_d_prev = target_.R_d;
+    target_ = position_.update(x, sp, dt_outer, saturated_);
+    // Desired body rate from the change of R_d over one outer step: w_d = log(R_d,prev^T R_d)^vee / dt
+    // (small-angle form). Lee 2010 feeds w_d forward; without it the attitude loop lags the
+    // position loop's turning target, which is what limits aggressive position gains.
+    if (config_.position.rate_feedforward && inner_steps_ > 0) target_.w_d = vee(R_d_prev.transpose() * target_.R_d - target_.R_d.transpose() * R_d_prev) / (2.0 * dt_outer);
   }
   ++inner_steps_;
 

@@ -34,13 +34,18 @@ void PositionController::apply_limits() {
 }
 
 AttitudeTarget PositionController::update(const State& x, const Setpoint& sp, double dt, bool saturated) {
+  Eigen::Vector3d p_ref = sp.p_W;
+  const Eigen::Vector3d error = sp.p_W - x.p_W;
+  if (error.norm() > gains_.max_position_error) p_ref = x.p_W + error * (gains_.max_position_error / error.norm());
   Eigen::Vector3d correction;
   for (int i = 0; i < 3; ++i) {
-    correction[i] = axis_[i].update_with_rates(sp.p_W[i], x.p_W[i], sp.v_W[i], x.v_W[i], dt, saturated);
+    correction[i] = axis_[i].update_with_rates(p_ref[i], x.p_W[i], sp.v_W[i], x.v_W[i], dt, saturated);
   }
   AttitudeTarget out;
   out.f_W = correction + vehicle_.mass * (vehicle_.gravity * Eigen::Vector3d::UnitZ() + sp.a_W);
-  out.R_d = attitude_from_force(out.f_W, sp.yaw, gains_.tilt_limit);
+  // Direction only: at least 10 % of the weight stays vertical, so that a demand to brake a climb
+  // (f_z <= 0) with a small sideways part gives a small tilt, not one at the limit.
+  out.R_d = attitude_from_force(out.f_W, sp.yaw, gains_.tilt_limit, 0.1 * vehicle_.mass * vehicle_.gravity);
   out.w_d = Eigen::Vector3d(0.0, 0.0, sp.yaw_rate);
   return out;
 }
@@ -61,16 +66,19 @@ void PositionController::set_integral(const Eigen::Vector3d& i) {
   for (int k = 0; k < 3; ++k) axis_[k].set_integral(i[k]);
 }
 
-Eigen::Matrix3d attitude_from_force(const Eigen::Vector3d& f_W, double yaw, double tilt_limit) {
+Eigen::Matrix3d attitude_from_force(const Eigen::Vector3d& f_W, double yaw, double tilt_limit, double min_vertical) {
   const Eigen::Vector3d e3 = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d b3 = f_W.norm() > 1e-9 ? Eigen::Vector3d(f_W.normalized()) : e3;
+  Eigen::Vector3d f = f_W;
+  f.z() = std::max(f.z(), min_vertical);
+  Eigen::Vector3d b3 = f.norm() > 1e-9 ? Eigen::Vector3d(f.normalized()) : e3;
   const double tilt = std::acos(std::clamp(b3.dot(e3), -1.0, 1.0));
   if (tilt > tilt_limit) {
-    // Keep the horizontal direction of the demand, cap its angle from vertical.
+    // Keep the horizontal direction of the demand, cap its angle from vertical. A demand with no
+    // horizontal part beyond the limit points down (brake a climb harder than gravity can): stay
+    // level and let the thrust clamp to zero, rather than tip over in an arbitrary direction.
     Eigen::Vector3d horizontal(b3.x(), b3.y(), 0.0);
     const double n = horizontal.norm();
-    horizontal = n > 1e-9 ? Eigen::Vector3d(horizontal / n) : Eigen::Vector3d::UnitX();
-    b3 = std::cos(tilt_limit) * e3 + std::sin(tilt_limit) * horizontal;
+    b3 = n > 1e-9 ? Eigen::Vector3d(std::cos(tilt_limit) * e3 + std::sin(tilt_limit) * horizontal / n) : e3;
   }
   const Eigen::Vector3d b1c(std::cos(yaw), std::sin(yaw), 0.0);
   Eigen::Vector3d b2 = b3.cross(b1c);

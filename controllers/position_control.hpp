@@ -1,13 +1,14 @@
 // Outer loop: position PID -> ideal force -> desired attitude and collective thrust.
 //
 //   f_W   = -Kp e_p - Ki int(e_p) - Kd e_v + m g e3 + m a_d      (per-axis gains, e_p = p - p_d)
-//   b3_d  = f_W / |f_W|   (tilted back toward e3 when beyond the tilt limit)
+//   b3_d  = f_W / |f_W|   (vertical part at least 0.1 m g; tilted back toward e3 beyond the tilt limit)
 //   b1_c  = (cos psi_d, sin psi_d, 0);  b2_d = b3_d x b1_c / |.|;  b1_d = b2_d x b3_d
 //   R_d   = [b1_d b2_d b3_d];  thrust = f_W . (R e3), clamped to [0, max_thrust]
 // Reference: Lee, Leok, McClamroch 2010, eq. (12)-(15); the lesson's cascaded controller.
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "controllers/pid.hpp"
 #include "controllers/types.hpp"
@@ -22,6 +23,13 @@ struct PositionGains {
   double tilt_limit = 0.6;            ///< max angle between b3_d and e3, rad
   double d_filter_tau = 0.0;          ///< velocity-error low-pass time constant, s
   bool anti_windup = true;            ///< conditional integration (off only for the windup lesson)
+  /// The position error fed to the PID is capped at this length (m; infinite: no cap), as PX4's
+  /// MPC_XY_ERR_MAX: far from the setpoint the drone flies at the speed K_p e_max / K_d instead of
+  /// saturating its rotors and climbing faster than gravity can brake.
+  double max_position_error = std::numeric_limits<double>::infinity();
+  /// Feed the desired body rate w_d = d/dt R_d (finite difference over an outer step) to the
+  /// attitude loop, as Lee 2010 does; off: only the yaw-rate setpoint is fed forward.
+  bool rate_feedforward = false;
 };
 
 struct AttitudeTarget {
@@ -56,7 +64,8 @@ class PositionController {
   std::array<Pid, 3> axis_{};   ///< x, y, z force PIDs (output: force correction, N)
 };
 
-/// Desired attitude from a force direction and heading, with the tilt limit applied.
-Eigen::Matrix3d attitude_from_force(const Eigen::Vector3d& f_W, double yaw, double tilt_limit);
+/// Desired attitude from a force direction and heading, with the tilt limit applied; the force's
+/// vertical part is taken as at least min_vertical (N) for the direction.
+Eigen::Matrix3d attitude_from_force(const Eigen::Vector3d& f_W, double yaw, double tilt_limit, double min_vertical = 0.0);
 
 }  // namespace dronesim::ctrl

@@ -51,7 +51,7 @@ void read_controller_config(const YamlMap& parent, std::string_view key, ctrl::C
   }
   if (block.has("gains")) {
     const YamlMap g = block.map("gains", {"kp", "ki", "kd", "i_limit", "tilt_limit", "d_filter_tau", "anti_windup",
-                                          "k_R", "k_w"});
+                                          "k_R", "k_w", "max_position_error", "rate_feedforward"});
     auto& p = c.position;
     p.kp = g.vec3("kp", p.kp);
     p.ki = g.vec3("ki", p.ki);
@@ -64,6 +64,8 @@ void read_controller_config(const YamlMap& parent, std::string_view key, ctrl::C
     if (p.tilt_limit > M_PI / 2) g.fail("tilt_limit", "must be at most pi/2 rad");
     p.d_filter_tau = g.non_negative("d_filter_tau", p.d_filter_tau);
     p.anti_windup = g.boolean("anti_windup", p.anti_windup);
+    p.max_position_error = g.positive("max_position_error", p.max_position_error);
+    p.rate_feedforward = g.boolean("rate_feedforward", p.rate_feedforward);
     c.attitude_gains.k_R = g.vec3("k_R", c.attitude_gains.k_R);
     c.attitude_gains.k_w = g.vec3("k_w", c.attitude_gains.k_w);
     for (const char* k : {"k_R", "k_w"}) {

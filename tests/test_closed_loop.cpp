@@ -231,3 +231,21 @@ TEST(ClosedLoop, LqrAndPidBothTakeTheStep) {
     EXPECT_TRUE(std::isfinite(d.step.overshoot_pct)) << d.name;
   }
 }
+
+TEST(ClosedLoop, Lee2010VehicleWithPublishedGainsRecoversFromNearlyInverted) {
+  const Scene s = lesson("lee2010_flip");
+  const DroneDesc& d = s.drones[0];
+  // The paper's gains, as published: k_x = 16 m, k_v = 5.6 m, k_R = 8.81, k_Omega = 2.54.
+  EXPECT_NEAR(d.controller.position.kp.x(), 16 * 4.34, 1e-9);
+  EXPECT_NEAR(d.controller.position.kd.x(), 5.6 * 4.34, 1e-9);
+  EXPECT_NEAR(d.controller.attitude_gains.k_R.x(), 8.81, 1e-12);
+  EXPECT_NEAR(d.controller.attitude_gains.k_w.x(), 2.54, 1e-12);
+  World w(s, 0);
+  double tilt_at_3s = M_PI;
+  fly(w, [&](const World& world) {
+    if (std::abs(world.time() - 3.0) < 1e-9) tilt_at_3s = tilt_of(world, 0);
+  });
+  EXPECT_LT(tilt_at_3s, 10.0 * M_PI / 180);  // upright again (it started at 178 deg)
+  EXPECT_FALSE(w.drone(0).crashed);
+  EXPECT_LT(error_of(w, 0), 0.01);  // and back at its setpoint by the end
+}

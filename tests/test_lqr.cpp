@@ -206,3 +206,19 @@ TEST(CascadedClosedLoop, DefaultGainsAreStableAndAWildIntegratorIsNot) {
   c.position.ki = {300, 300, 300};  // Routh: Ki < Kd Kp / m = 72 for the outer loop alone
   EXPECT_EQ(analyse_eigenvalues(cascaded_closed_loop(c, v)).stability, Stability::unstable);
 }
+
+TEST(CascadedClosedLoop, Lee2010GainsNeedTheRateFeedForward) {
+  // Without the w_d feed-forward (not in this linearisation), the paper's position gains on its
+  // own vehicle leave the horizontal loops slightly unstable: the analysis shows why lee2010.yaml
+  // turns rate_feedforward on.
+  VehicleParams v;
+  v.mass = 4.34;
+  v.J = Eigen::Vector3d(0.0820, 0.0845, 0.1377).asDiagonal();
+  ControllerConfig c;
+  c.position.kp = Eigen::Vector3d::Constant(16 * 4.34);
+  c.position.kd = Eigen::Vector3d::Constant(5.6 * 4.34);
+  c.position.ki = Eigen::Vector3d::Constant(1e-3);  // a trace of integral keeps the integrator modes off 0
+  c.attitude_gains.k_R = Eigen::Vector3d::Constant(8.81);
+  c.attitude_gains.k_w = Eigen::Vector3d::Constant(2.54);
+  EXPECT_EQ(analyse_eigenvalues(cascaded_closed_loop(c, v)).stability, Stability::unstable);
+}
