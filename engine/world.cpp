@@ -26,6 +26,7 @@ bool finite_body(const btRigidBody& b) {
 constexpr double kRunawayDistance = 1e5;  // m
 constexpr double kRunawaySpeed = 1e3;     // m/s
 constexpr std::size_t kParallelFrom = 512;  // drones
+constexpr double kCollisionGap = 0.2;         // s apart before a new contact counts again
 
 }  // namespace
 
@@ -182,7 +183,6 @@ void World::step() {
 }
 
 void World::check_contacts() {
-  std::set<std::pair<int, int>> touching;
   const int n = dispatcher_->getNumManifolds();
   for (int m = 0; m < n; ++m) {
     const btPersistentManifold* man = dispatcher_->getManifoldByIndexInternal(m);
@@ -193,7 +193,14 @@ void World::check_contacts() {
     const int a = man->getBody0()->getUserIndex();
     const int b = man->getBody1()->getUserIndex();
     if (a >= 0 && b >= 0) {
-      touching.emplace(std::min(a, b), std::max(a, b));
+      // One collision per bump: contacts that break and re-form within kCollisionGap are the same.
+      const auto pair = std::make_pair(std::min(a, b), std::max(a, b));
+      const auto it = last_touch_.find(pair);
+      if (it == last_touch_.end() || static_cast<double>(tick_ - it->second) * dt_ > kCollisionGap) {
+        ++drones_[a].collisions;
+        ++drones_[b].collisions;
+      }
+      last_touch_[pair] = tick_;
       continue;
     }
     const int i = std::max(a, b);  // the drone touching the ground
@@ -204,13 +211,6 @@ void World::check_contacts() {
       mark_crashed(d, "hit the ground at " + std::to_string(impact) + " m/s");
     }
   }
-  for (const auto& pair : touching) {
-    if (!touching_.count(pair)) {
-      ++drones_[pair.first].collisions;
-      ++drones_[pair.second].collisions;
-    }
-  }
-  touching_ = std::move(touching);
 }
 
 }  // namespace dronesim

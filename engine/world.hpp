@@ -16,7 +16,6 @@
 #include <map>
 #include <memory>
 #include <random>
-#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,7 +44,7 @@ struct DroneRuntime {
   bool in_world = true;                     ///< false once removed for diverging
   std::string crash_reason;
   double crash_time = -1.0;                 ///< s
-  int collisions = 0;                       ///< contacts begun with other drones
+  int collisions = 0;                       ///< bumps with other drones (contact after >= 0.2 s apart)
   double target_changed_at = 0.0;           ///< time of the last setpoint change, s
   Eigen::Vector3d position_at_change = Eigen::Vector3d::Zero();  ///< position then, m
 };
@@ -102,7 +101,7 @@ class World {
   std::vector<std::unique_ptr<btBoxShape>> shapes_;  ///< one collision shape per model
 
   std::vector<DroneRuntime> drones_;
-  std::set<std::pair<int, int>> touching_;  ///< drone pairs in contact after the last step
+  std::map<std::pair<int, int>, long> last_touch_;  ///< drone pair -> last tick they were in contact
   std::vector<Eigen::Vector3d> v_before_;   ///< velocities before the step, for impact speeds
   std::vector<char> diverged_;              ///< per drone, set by advance()
   std::unique_ptr<ParallelFor> pool_;       ///< worker threads, for large swarms only

@@ -105,3 +105,20 @@ TEST(Cli, FramesAreWrittenAndVideoWithoutFfmpegIsAClearError) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--size: expected WxH"), std::string::npos) << bad.err;
 }
+
+TEST(Cli, ProgressBarOnlyOnATerminal) {
+  dronesim::test::TempDir dir("cli_tty");
+  const std::string run = std::string(DRONESIM_BINARY) + " run " + dronesim::test::source_path("scenes/default.yaml") +
+                          " --duration 2 --out " + dir.str() + "/out";
+  // Not a terminal: no progress bar, only the closing line with the real-time factor.
+  ASSERT_EQ(std::system((run + " > " + dir.str() + "/plain.txt 2>&1").c_str()), 0);
+  const std::string plain = dronesim::test::read_file(dir.str() + "/plain.txt");
+  EXPECT_EQ(plain.find('\r'), std::string::npos) << plain;
+  EXPECT_NE(plain.find("x real time"), std::string::npos) << plain;
+  // On a pseudo-terminal (util-linux `script`): the bar is drawn with carriage returns.
+  const std::string tty_cmd = "script -qec '" + run + "' /dev/null > " + dir.str() + "/tty.txt 2>&1";
+  ASSERT_EQ(std::system(tty_cmd.c_str()), 0);
+  const std::string tty = dronesim::test::read_file(dir.str() + "/tty.txt");
+  EXPECT_NE(tty.find("\r["), std::string::npos) << tty;
+  EXPECT_NE(tty.find("100%"), std::string::npos) << tty;
+}

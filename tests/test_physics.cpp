@@ -215,3 +215,23 @@ TEST(Physics, ThreadedStepsAreBitIdenticalToSerialOnes) {
   EXPECT_EQ(t2, 2u);
   EXPECT_EQ(serial, threaded);
 }
+
+TEST(Physics, DronesThatTouchCountACollisionEachAndFlyOn) {
+  // Two hovering drones 10 cm apart (edge to edge), one pushed into the other once.
+  Scene s;
+  auto m = seed_model();
+  s.drones.push_back(drone("left", m, {0, -0.35, 2}, ctrl::ControllerType::cascaded));
+  s.drones.push_back(drone("right", m, {0, 0.35, 2}, ctrl::ControllerType::cascaded));
+  EventDesc push;
+  push.kind = EventDesc::Kind::push;
+  push.tick = 100;
+  push.force = {0, 12, 0};
+  push.duration = 0.3;
+  push.drone = 0;
+  s.events.push_back(push);
+  World w(s, 0);
+  for (int k = 0; k < 3000; ++k) w.step();
+  EXPECT_GE(w.drone(0).collisions, 1);
+  EXPECT_EQ(w.drone(0).collisions, w.drone(1).collisions);
+  EXPECT_LT(w.drone(0).collisions, 5);  // one bump, not one per step in contact
+}
