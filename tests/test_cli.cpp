@@ -122,3 +122,19 @@ TEST(Cli, ProgressBarOnlyOnATerminal) {
   EXPECT_NE(tty.find("\r["), std::string::npos) << tty;
   EXPECT_NE(tty.find("100%"), std::string::npos) << tty;
 }
+
+TEST(Cli, VideoFramesArePipedToFfmpegAndTheFileAppearsWhole) {
+  // A stand-in ffmpeg on PATH that stores the raw frames it is given under the output name
+  // (its last argument, quoted by dronesim): the pipe and the final rename are ours to test.
+  dronesim::test::TempDir dir("cli_video");
+  const std::string fake = dir.write("ffmpeg", "#!/bin/sh\nfor last; do :; done\ncat > \"$last\"\n");
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  const std::string video = dir.str() + "/clip.mp4";
+  const std::string cmd = "PATH=" + dir.str() + ":/usr/bin:/bin " + std::string(DRONESIM_BINARY) + " run " +
+                          dronesim::test::source_path("scenes/default.yaml") + " --duration 0.5 --fps 10 --size 64x48 --video " +
+                          video + " --out " + dir.str() + "/out 2>" + dir.str() + "/e.txt";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << dronesim::test::read_file(dir.str() + "/e.txt");
+  // Frames at t = 0, 0.1, ..., 0.5: six frames of 64 x 48 RGB.
+  EXPECT_EQ(std::filesystem::file_size(video), 6u * 64 * 48 * 3);
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/.part.clip.mp4"));
+}
