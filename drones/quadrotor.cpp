@@ -5,17 +5,15 @@
 
 namespace dronesim {
 
-std::unique_ptr<btBoxShape> make_collision_shape(const QuadrotorModel& model) {
-  const Eigen::Vector3d& h = model.collision_half_extents;
-  auto shape = std::make_unique<btBoxShape>(to_bt(h));
+Airframe::Airframe(const QuadrotorModel& model)
+    : shape(std::make_unique<btBoxShape>(to_bt(model.collision_half_extents))), mixer(model.mixer()) {
   // Bullet's default 4 cm margin would swallow a Crazyflie-sized box.
-  shape->setMargin(std::min(0.01, 0.25 * h.minCoeff()));
-  return shape;
+  shape->setMargin(std::min(0.01, 0.25 * model.collision_half_extents.minCoeff()));
 }
 
-Quadrotor::Quadrotor(const QuadrotorModel& model, btCollisionShape* shape, const InitialState& init, double physics_dt)
-    : model_(&model), mixer_(model.mixer()), dt_(physics_dt) {
-  btRigidBody::btRigidBodyConstructionInfo info(model.mass, nullptr, shape, to_bt(model.inertia));
+Quadrotor::Quadrotor(const QuadrotorModel& model, const Airframe& airframe, const InitialState& init, double physics_dt)
+    : model_(&model), mixer_(&airframe.mixer), dt_(physics_dt) {
+  btRigidBody::btRigidBodyConstructionInfo info(model.mass, nullptr, airframe.shape.get(), to_bt(model.inertia));
   info.m_startWorldTransform = btTransform(to_bt(init.q_WB.normalized()), to_bt(init.p_W));
   info.m_linearDamping = 0.0;
   info.m_angularDamping = 0.0;
@@ -48,7 +46,7 @@ void Quadrotor::update_motors() {
 }
 
 Eigen::Vector4d Quadrotor::rotor_wrench() const {
-  return mixer_.matrix() * w_.cwiseProduct(w_.cwiseAbs());
+  return mixer_->matrix() * w_.cwiseProduct(w_.cwiseAbs());
 }
 
 void Quadrotor::apply_forces(const Eigen::Vector3d& wind_W, const Eigen::Vector3d& external_force_W) {

@@ -28,19 +28,23 @@ struct InitialState {
   double rotor_speed = -1.0;  ///< initial rotor speed, rad/s (< 0: hover speed at g = 9.81; World uses its own g)
 };
 
-/// The model's collision box, with a margin small enough for a Crazyflie-sized box. One shape
-/// serves every drone of a model (Bullet shapes are shareable; fewer cache lines per step).
-std::unique_ptr<btBoxShape> make_collision_shape(const QuadrotorModel& model);
+/// What every drone of one model shares: its collision box (with a margin small enough for a
+/// Crazyflie-sized box) and its mixer. One per model, not per drone: fewer cache lines per step.
+struct Airframe {
+  explicit Airframe(const QuadrotorModel& model);
+  std::unique_ptr<btBoxShape> shape;
+  Mixer mixer;
+};
 
 class Quadrotor {
  public:
-  /// `shape` (from make_collision_shape) must outlive the drone.
-  Quadrotor(const QuadrotorModel& model, btCollisionShape* shape, const InitialState& init, double physics_dt);
+  /// `airframe` (built from the same model) must outlive the drone.
+  Quadrotor(const QuadrotorModel& model, const Airframe& airframe, const InitialState& init, double physics_dt);
   Quadrotor(const Quadrotor&) = delete;
   Quadrotor& operator=(const Quadrotor&) = delete;
 
   const QuadrotorModel& model() const { return *model_; }
-  const Mixer& mixer() const { return mixer_; }
+  const Mixer& mixer() const { return *mixer_; }
   btRigidBody& body() { return *body_; }
   const btRigidBody& body() const { return *body_; }
 
@@ -66,7 +70,7 @@ class Quadrotor {
 
  private:
   const QuadrotorModel* model_;                   ///< parameters (owned by the scene)
-  Mixer mixer_;                                   ///< allocation for this airframe
+  const Mixer* mixer_;                            ///< allocation for this airframe (shared)
   std::unique_ptr<btRigidBody> body_;             ///< the rigid body
   Eigen::Vector4d w_ = Eigen::Vector4d::Zero();   ///< rotor speeds, rad/s
   Eigen::Vector4d w_cmd_ = Eigen::Vector4d::Zero();  ///< commanded rotor speeds, rad/s

@@ -54,19 +54,19 @@ World::World(const Scene& scene, std::uint64_t seed)
   }
 
   drones_.reserve(scene.drones.size());
-  std::map<const QuadrotorModel*, btBoxShape*> shape_of;
+  std::map<const QuadrotorModel*, const Airframe*> airframe_of;
   for (std::size_t i = 0; i < scene.drones.size(); ++i) {
     const DroneDesc& d = scene.drones[i];
-    btBoxShape*& shape = shape_of[d.model.get()];
-    if (!shape) {
-      shapes_.push_back(make_collision_shape(*d.model));
-      shape = shapes_.back().get();
+    const Airframe*& frame = airframe_of[d.model.get()];
+    if (!frame) {
+      airframes_.push_back(std::make_unique<Airframe>(*d.model));
+      frame = airframes_.back().get();
     }
     DroneRuntime r;
     r.desc = &d;
     InitialState init = d.init;
     if (init.rotor_speed < 0.0) init.rotor_speed = d.model->hover_speed(scene.world.gravity);
-    r.quad = std::make_unique<Quadrotor>(*d.model, shape, init, dt_);
+    r.quad = std::make_unique<Quadrotor>(*d.model, *frame, init, dt_);
     r.quad->body().setUserIndex(static_cast<int>(i));
     r.controller = ctrl::make_controller(d.controller, d.model->vehicle(scene.world.gravity));
     r.control_every = std::lround(scene.world.physics_hz / d.controller.rate_hz);

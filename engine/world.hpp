@@ -98,7 +98,7 @@ class World {
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics_;
   std::unique_ptr<btCollisionShape> ground_shape_;
   std::unique_ptr<btRigidBody> ground_;
-  std::vector<std::unique_ptr<btBoxShape>> shapes_;  ///< one collision shape per model
+  std::vector<std::unique_ptr<Airframe>> airframes_;  ///< one shape and mixer per model
 
   std::vector<DroneRuntime> drones_;
   std::map<std::pair<int, int>, long> last_touch_;  ///< drone pair -> last tick they were in contact

@@ -36,11 +36,11 @@ struct BareWorld {
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  std::unique_ptr<btBoxShape> shape;
+  Airframe frame;
   Quadrotor quad;
   double dt;
   BareWorld(const QuadrotorModel& m, const InitialState& init, double g, double dt_)
-      : shape(make_collision_shape(m)), quad(m, shape.get(), init, dt_), dt(dt_) {
+      : frame(m), quad(m, frame, init, dt_), dt(dt_) {
     world.setGravity(btVector3(0, 0, -g));
     world.addRigidBody(&quad.body());
   }
