@@ -76,7 +76,7 @@ YAML::Node YamlMap::required(std::string_view key) const {
   return n;
 }
 
-double YamlMap::scalar_number(const YAML::Node& n, const std::string& field_name) const {
+double YamlMap::number_at(const YAML::Node& n, const std::string& field_name) const {
   if (!n.IsScalar()) fail_at(n, field_name, "expected a number");
   double v = 0.0;
   try {
@@ -90,7 +90,7 @@ double YamlMap::scalar_number(const YAML::Node& n, const std::string& field_name
 
 double YamlMap::number(std::string_view key, std::optional<double> fallback) const {
   if (!has(key) && fallback) return *fallback;
-  return scalar_number(required(key), field(key));
+  return number_at(required(key), field(key));
 }
 
 double YamlMap::positive(std::string_view key, std::optional<double> fallback) const {
@@ -136,7 +136,7 @@ Eigen::VectorXd YamlMap::vector(std::string_view key, int size, std::optional<Ei
     fail_at(n, name, "expected a list of " + std::to_string(size) + " numbers");
   }
   Eigen::VectorXd v(size);
-  for (int i = 0; i < size; ++i) v[i] = scalar_number(n[i], name + "[" + std::to_string(i) + "]");
+  for (int i = 0; i < size; ++i) v[i] = number_at(n[i], name + "[" + std::to_string(i) + "]");
   return v;
 }
 

@@ -49,6 +49,9 @@ class YamlMap {
   /// A nested map with its own allowed keys.
   YamlMap map(std::string_view key, std::initializer_list<std::string_view> keys) const;
 
+  /// A finite number at an arbitrary node (e.g. a matrix entry), reported as `field`.
+  double number_at(const YAML::Node& n, const std::string& field) const;
+
   /// Error at the value of `key` (or at this map when the key is absent).
   [[noreturn]] void fail(std::string_view key, const std::string& what) const;
   /// Error at an arbitrary node.
@@ -56,7 +59,6 @@ class YamlMap {
 
  private:
   YAML::Node required(std::string_view key) const;
-  double scalar_number(const YAML::Node& n, const std::string& field) const;
 
   YAML::Node node_;
   std::string file_;

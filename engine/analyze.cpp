@@ -53,21 +53,10 @@ json lqr_json(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::M
 Eigen::MatrixXd read_matrix(const YamlMap& m, const char* key, bool diagonal_ok) {
   const YAML::Node n = m.node()[key];
   if (!n.IsSequence() || n.size() == 0) m.fail(key, "expected a matrix (a list of rows)");
-  const auto number = [&](const YAML::Node& v, const std::string& field) {
-    if (!v.IsScalar()) m.fail_at(v, field, "expected a number");
-    double x = 0.0;
-    try {
-      x = v.as<double>();
-    } catch (const YAML::Exception&) {
-      m.fail_at(v, field, "expected a number, got '" + v.Scalar() + "'");
-    }
-    if (!std::isfinite(x)) m.fail_at(v, field, "must be finite");
-    return x;
-  };
   if (n[0].IsScalar()) {
     if (!diagonal_ok) m.fail(key, "expected a matrix (a list of rows)");
     Eigen::VectorXd d(n.size());
-    for (std::size_t i = 0; i < n.size(); ++i) d[i] = number(n[i], std::string(key) + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < n.size(); ++i) d[i] = m.number_at(n[i], std::string(key) + "[" + std::to_string(i) + "]");
     return d.asDiagonal();
   }
   const std::size_t cols = n[0].size();
@@ -75,7 +64,7 @@ Eigen::MatrixXd read_matrix(const YamlMap& m, const char* key, bool diagonal_ok)
   for (std::size_t i = 0; i < n.size(); ++i) {
     if (!n[i].IsSequence() || n[i].size() != cols) m.fail_at(n[i], key, "rows must all have " + std::to_string(cols) + " entries");
     for (std::size_t k = 0; k < cols; ++k) {
-      M(i, k) = number(n[i][k], std::string(key) + "[" + std::to_string(i) + "][" + std::to_string(k) + "]");
+      M(i, k) = m.number_at(n[i][k], std::string(key) + "[" + std::to_string(i) + "][" + std::to_string(k) + "]");
     }
   }
   return M;

@@ -138,3 +138,23 @@ TEST(Cli, VideoFramesArePipedToFfmpegAndTheFileAppearsWhole) {
   EXPECT_EQ(std::filesystem::file_size(video), 6u * 64 * 48 * 3);
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/.part.clip.mp4"));
 }
+
+TEST(Cli, AnalyzeReportsTheLessonsAltitudeAxisAsJsonAndRejectsBadMatrices) {
+  dronesim::test::TempDir dir("cli_analyze");
+  const std::string json_file = dir.str() + "/a.json";
+  const std::string cmd = std::string(DRONESIM_BINARY) + " analyze " +
+                          dronesim::test::source_path("scenes/analysis/altitude_axis.yaml") + " --json > " + json_file;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto j = nlohmann::json::parse(dronesim::test::read_file(json_file));
+  EXPECT_EQ(j["open_loop"]["stability"], "marginally stable");
+  EXPECT_TRUE(j["lqr"]["solved"].get<bool>());
+  EXPECT_NEAR(j["lqr"]["K"][0][0].get<double>(), std::sqrt(10.0), 1e-9);
+  EXPECT_EQ(j["lqr"]["closed_loop"]["stability"], "asymptotically stable");
+  // The model path: seed_quad by name.
+  const Result model = run_cli("analyze seed_quad --json", dir.str());
+  EXPECT_EQ(model.status, 0) << model.err;
+  const std::string bad = dir.write("bad.yaml", "A: [[1, 2], [3]]\n");
+  const Result r = run_cli("analyze " + bad, dir.str());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, bad + ":1:13: A: rows must all have 2 entries\n");
+}
