@@ -66,6 +66,8 @@ Wrench CascadedController::update(const State& x, const Setpoint& sp) {
     // Desired body rate from the change of R_d over one outer step: w_d = log(R_d,prev^T R_d)^vee / dt
     // (small-angle form). Lee 2010 feeds w_d forward; without it the attitude loop lags the
     // position loop's turning target, which is what limits aggressive position gains.
+    diag_.R_d = target_.R_d;
+    diag_.integral = position_.integral();
     if (config_.position.rate_feedforward && inner_steps_ > 0) target_.w_d = vee(R_d_prev.transpose() * target_.R_d - target_.R_d.transpose() * R_d_prev) / (2.0 * dt_outer);
   }
   ++inner_steps_;
@@ -78,8 +80,6 @@ Wrench CascadedController::update(const State& x, const Setpoint& sp) {
   } else {
     out.torque_B = euler_pd_torque(config_.attitude_gains, R, x.w_B, target_.R_d, target_.w_d);
   }
-  diag_.R_d = target_.R_d;
-  diag_.integral = position_.integral();
   return out;
 }
 

@@ -26,12 +26,6 @@ inline Eigen::Vector3d euler_zyx(const Eigen::Matrix3d& R) {
   return {roll, pitch, yaw};
 }
 
-inline Eigen::Matrix3d from_euler_zyx(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
 /// Wrap an angle to (-pi, pi].
 inline double wrap_pi(double a) {
   a = std::remainder(a, 2.0 * M_PI);

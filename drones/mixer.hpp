@@ -39,9 +39,6 @@ class Mixer {
   /// Wrench [f (N), tau_B (N*m)] to rotor speed commands, with the saturation policy above.
   Allocation allocate(const Eigen::Vector4d& wrench) const;
 
-  /// Unconstrained inverse: signed squared speeds for a wrench.
-  Eigen::Vector4d unconstrained(const Eigen::Vector4d& wrench) const { return F_inv_ * wrench; }
-
   /// Signed square root: rotor speed from u = w |w|.
   static Eigen::Vector4d speeds_from_u(const Eigen::Vector4d& u);
 

@@ -45,10 +45,6 @@ void Quadrotor::update_motors() {
   angles_ -= model_->spins.cwiseProduct(w_) * dt_;
 }
 
-Eigen::Vector4d Quadrotor::rotor_wrench() const {
-  return mixer_->matrix() * w_.cwiseProduct(w_.cwiseAbs());
-}
-
 void Quadrotor::apply_forces(const Eigen::Vector3d& wind_W, const Eigen::Vector3d& external_force_W) {
   const btTransform& T = body_->getWorldTransform();
   const btMatrix3x3& R = T.getBasis();

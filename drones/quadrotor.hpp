@@ -62,8 +62,6 @@ class Quadrotor {
   /// Puts this step's rotor, drag and external forces on the body (call once per step).
   void apply_forces(const Eigen::Vector3d& wind_W, const Eigen::Vector3d& external_force_W);
 
-  /// Body-frame thrust and torque of the rotors at their current speeds.
-  Eigen::Vector4d rotor_wrench() const;
   /// Propeller angles about body z, rad (unwrapped), for rendering: each turns against its
   /// reaction torque, angle_i += -s_i w_i dt.
   const Eigen::Vector4d& rotor_angles() const { return angles_; }

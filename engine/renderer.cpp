@@ -146,6 +146,22 @@ struct MeshGpu {
   GLsizei count = 0;
 };
 
+/// Uploads interleaved (position, normal) vertices as a triangle list.
+MeshGpu upload_mesh(const std::vector<float>& data) {
+  MeshGpu g;
+  g.count = static_cast<GLsizei>(data.size() / 6);
+  glGenVertexArrays(1, &g.vao);
+  glGenBuffers(1, &g.vbo);
+  glBindVertexArray(g.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+  return g;
+}
+
 /// Loads every mesh of a file into one flat-shaded vertex buffer (position, normal).
 MeshGpu load_mesh(const std::string& path) {
   Assimp::Importer importer;
@@ -166,18 +182,7 @@ MeshGpu load_mesh(const std::string& path) {
       for (const aiVector3D* v : {&a, &b, &c}) data.insert(data.end(), {v->x, v->y, v->z, n.x, n.y, n.z});
     }
   }
-  MeshGpu g;
-  g.count = static_cast<GLsizei>(data.size() / 6);
-  glGenVertexArrays(1, &g.vao);
-  glGenBuffers(1, &g.vbo);
-  glBindVertexArray(g.vao);
-  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-  glEnableVertexAttribArray(0);
-  glEnableVertexAttribArray(1);
-  return g;
+  return upload_mesh(data);
 }
 
 Mat4 look_at(const Vec3& eye, const Vec3& target, const Vec3& up) {
@@ -284,22 +289,9 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
   g.prop = load_mesh(mesh_dir + "/propeller.obj");
   g.star = load_mesh(mesh_dir + "/star.obj");
   // The ground: one big square at z = 0 (its grid is drawn by the shader).
-  {
-    const float s = 200.0f;
-    const float quad[] = {-s, -s, 0, 0, 0, 1, s, -s, 0, 0, 0, 1, s, s, 0, 0, 0, 1,
-                          -s, -s, 0, 0, 0, 1, s, s, 0, 0, 0, 1, -s, s, 0, 0, 0, 1};
-    MeshGpu& gr = g.ground;
-    gr.count = 6;
-    glGenVertexArrays(1, &gr.vao);
-    glGenBuffers(1, &gr.vbo);
-    glBindVertexArray(gr.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, gr.vbo);
-    glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-    glEnableVertexAttribArray(0);
-    glEnableVertexAttribArray(1);
-  }
+  const float s = 200.0f;
+  g.ground = upload_mesh({-s, -s, 0, 0, 0, 1, s, -s, 0, 0, 0, 1, s, s, 0, 0, 0, 1,
+                          -s, -s, 0, 0, 0, 1, s, s, 0, 0, 0, 1, -s, s, 0, 0, 0, 1});
   glBindVertexArray(0);
 }
 
