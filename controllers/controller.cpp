@@ -1,6 +1,7 @@
 #include "controllers/controller.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "controllers/lqr.hpp"
 #include "controllers/so3.hpp"
@@ -81,6 +82,42 @@ Wrench CascadedController::update(const State& x, const Setpoint& sp) {
     out.torque_B = euler_pd_torque(config_.attitude_gains, R, x.w_B, target_.R_d, target_.w_d);
   }
   return out;
+}
+
+bool divides_rate(double rate, double base_hz) {
+  const double ratio = base_hz / rate;
+  return std::isfinite(ratio) && ratio > 1.0 - 1e-9 && std::abs(ratio - std::round(ratio)) < 1e-9;
+}
+
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string validate(const ControllerConfig& c) {
+  const auto finite = [](const auto& m) { return m.allFinite(); };
+  const PositionGains& p = c.position;
+  const AttitudeGains& a = c.attitude_gains;
+  if (!(std::isfinite(c.rate_hz) && c.rate_hz > 0.0)) return "rate_hz must be a positive number";
+  if (!(std::isfinite(c.position_rate_hz) && c.position_rate_hz > 0.0)) return "position_rate_hz must be a positive number";
+  if (!divides_rate(c.position_rate_hz, c.rate_hz)) return "position_rate_hz must divide rate_hz evenly";
+  const struct {
+    const char* name;
+    Eigen::Vector3d v;
+  } gains[] = {{"kp", p.kp}, {"ki", p.ki}, {"kd", p.kd}, {"k_R", a.k_R}, {"k_w", a.k_w}};
+  for (const auto& g : gains) {
+    if (!finite(g.v)) return std::string("gains.") + g.name + " must be finite";
+    if ((g.v.array() < 0.0).any()) return std::string("gains.") + g.name + " must not be negative";
+  }
+  if (!(std::isfinite(p.i_limit) && p.i_limit >= 0.0)) return "gains.i_limit must be a non-negative number";
+  if (!(p.tilt_limit > 0.0 && p.tilt_limit <= M_PI / 2)) return "gains.tilt_limit must be in (0, pi/2] rad";
+  if (!(std::isfinite(p.d_filter_tau) && p.d_filter_tau >= 0.0)) return "gains.d_filter_tau must be a non-negative number";
+  if (!(p.max_position_error > 0.0)) return "gains.max_position_error must be positive";
+  if (!finite(c.lqr.q) || (c.lqr.q.array() < 0.0).any()) return "lqr.q: state weights must be finite and not negative";
+  if (!finite(c.lqr.r) || (c.lqr.r.array() <= 0.0).any()) return "lqr.r: input weights must be finite and positive";
+  if (!(std::isfinite(c.lqr.gain_scale) && c.lqr.gain_scale > 0.0)) return "lqr.gain_scale must be positive";
+  return {};
 }
 
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config, const VehicleParams& vehicle) {

@@ -109,6 +109,17 @@ class CascadedController final : public Controller {
   long inner_steps_ = 0;         ///< inner steps since reset
 };
 
+/// Why a configuration cannot be flown ("" when it can): non-finite values, negative gains,
+/// non-positive rates or weights, a tilt limit outside (0, pi/2], an outer rate that does not
+/// divide the inner one. Checked again by the world before a live change takes effect.
+std::string validate(const ControllerConfig& config);
+
+/// base_hz / rate is a whole number >= 1 (controllers run every N physics ticks).
+bool divides_rate(double rate, double base_hz);
+
+/// A number as a person would write it (%g), for messages.
+std::string format_number(double v);
+
 /// Builds the controller a scene names (LQR solves its Riccati equation here).
 /// Throws std::invalid_argument when an LQR design has no stabilizing solution.
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config, const VehicleParams& vehicle);

@@ -39,8 +39,7 @@ void read_controller_config(const YamlMap& parent, std::string_view key, ctrl::C
   }
   c.rate_hz = block.positive("rate_hz", c.rate_hz);
   c.position_rate_hz = block.positive("position_rate_hz", c.position_rate_hz);
-  const double ratio = c.rate_hz / c.position_rate_hz;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 || ratio < 1.0) {
+  if (!ctrl::divides_rate(c.position_rate_hz, c.rate_hz)) {
     block.fail("position_rate_hz", "must divide rate_hz (" + std::to_string(c.rate_hz) + ") evenly");
   }
   if (block.has("attitude")) {

@@ -4,6 +4,7 @@ add_library(dronesim_engine
   world.cpp
   parallel.cpp
   telemetry.cpp
+  session.cpp
   runner.cpp
   analyze.cpp
   tuning.cpp

@@ -48,8 +48,8 @@ FrameCapture::~FrameCapture() {
   }
 }
 
-void FrameCapture::frame(const World& world, long index) {
-  const Image img = renderer_.render(world, scene_->camera);
+void FrameCapture::frame(const Session& session, long index) {
+  const Image img = renderer_.render(session.world(), scene_->camera);
   if (!frames_dir_.empty()) {
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%06ld.png", index);

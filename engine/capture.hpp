@@ -19,7 +19,7 @@ class FrameCapture final : public FrameSink {
                double fps);
   ~FrameCapture() override;
 
-  void frame(const World& world, long index) override;
+  void frame(const Session& session, long index) override;
   void finish() override;
   const HeadlessGl& gl() const { return gl_; }
 

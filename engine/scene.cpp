@@ -57,12 +57,6 @@ Eigen::Quaterniond read_attitude(const YamlMap& d) {
                             Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()));
 }
 
-/// physics_hz / rate is a whole number >= 1.
-bool divides_physics_rate(double rate, double physics_hz) {
-  const double ratio = physics_hz / rate;
-  return ratio > 1.0 - 1e-9 && std::abs(ratio - std::round(ratio)) < 1e-9;
-}
-
 }  // namespace
 
 Scene load_scene(const std::string& path) {
@@ -80,7 +74,7 @@ Scene load_scene(const std::string& path) {
     s.world.gravity = w.non_negative("gravity", s.world.gravity);
     s.world.ground = w.boolean("ground", s.world.ground);
     s.world.log_hz = w.positive("log_hz", s.world.log_hz);
-    if (!divides_physics_rate(s.world.log_hz, s.world.physics_hz)) {
+    if (!ctrl::divides_rate(s.world.log_hz, s.world.physics_hz)) {
       w.fail("log_hz", "must divide physics_hz (" + std::to_string(s.world.physics_hz) + ") evenly");
     }
     s.world.crash_speed = w.positive("crash_speed", s.world.crash_speed);
@@ -127,7 +121,7 @@ Scene load_scene(const std::string& path) {
 
     dd.controller = dd.model->controller;
     if (d.has("controller")) read_controller_config(d, "controller", dd.controller);
-    if (!divides_physics_rate(dd.controller.rate_hz, s.world.physics_hz)) {
+    if (!ctrl::divides_rate(dd.controller.rate_hz, s.world.physics_hz)) {
       d.fail(d.has("controller") ? "controller" : "model",
              "controller rate_hz (" + std::to_string(dd.controller.rate_hz) +
                  ") must divide the physics rate evenly");

@@ -31,7 +31,43 @@ constexpr double kCollisionGap = 0.2;         // s apart before a new contact co
 }  // namespace
 
 World::World(const Scene& scene, std::uint64_t seed)
-    : scene_(&scene), dt_(1.0 / scene.world.physics_hz), wind_(scene.world.wind.velocity), rng_(seed) {
+    : scene_(&scene), seed_(seed), dt_(1.0 / scene.world.physics_hz) {
+  build();
+  // Opt-in (DRONESIM_THREADS=N): on the 2-core machines measured (README, Performance) Bullet's
+  // single-threaded step is ~70 % of the time and waking a worker costs about as much as it
+  // saves, so one thread is the default.
+  unsigned threads = 1;
+  if (const char* env = std::getenv("DRONESIM_THREADS")) threads = static_cast<unsigned>(std::max(1, std::atoi(env)));
+  if (threads > 1 && drones_.size() >= kParallelFrom) pool_ = std::make_unique<ParallelFor>(threads);
+}
+
+World::~World() { tear_down(); }
+
+void World::tear_down() {
+  for (auto& d : drones_) {
+    if (d.in_world) dynamics_->removeRigidBody(&d.quad->body());
+  }
+  if (ground_) dynamics_->removeRigidBody(ground_.get());
+  drones_.clear();
+  ground_.reset();
+  ground_shape_.reset();
+  dynamics_.reset();
+  solver_.reset();
+  broadphase_.reset();
+  dispatcher_.reset();
+  collision_config_.reset();
+}
+
+void World::build() {
+  const Scene& scene = *scene_;
+  tick_ = 0;
+  next_event_ = 0;
+  wind_desc_ = scene.world.wind;
+  wind_ = wind_desc_.velocity;
+  gust_.setZero();
+  rng_.seed(seed_);
+  last_touch_.clear();
+
   collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
@@ -54,10 +90,9 @@ World::World(const Scene& scene, std::uint64_t seed)
   }
 
   drones_.reserve(scene.drones.size());
-  std::map<const QuadrotorModel*, const Airframe*> airframe_of;
   for (std::size_t i = 0; i < scene.drones.size(); ++i) {
     const DroneDesc& d = scene.drones[i];
-    const Airframe*& frame = airframe_of[d.model.get()];
+    const Airframe*& frame = airframe_of_[d.model.get()];
     if (!frame) {
       airframes_.push_back(std::make_unique<Airframe>(*d.model));
       frame = airframes_.back().get();
@@ -76,38 +111,87 @@ World::World(const Scene& scene, std::uint64_t seed)
     dynamics_->addRigidBody(&r.quad->body());
     drones_.push_back(std::move(r));
   }
-
-  // Opt-in (DRONESIM_THREADS=N): on the 2-core machines measured (README, Performance) Bullet's
-  // single-threaded step is ~70 % of the time and waking a worker costs about as much as it
-  // saves, so one thread is the default.
-  unsigned threads = 1;
-  if (const char* env = std::getenv("DRONESIM_THREADS")) threads = static_cast<unsigned>(std::max(1, std::atoi(env)));
-  if (threads > 1 && drones_.size() >= kParallelFrom) pool_ = std::make_unique<ParallelFor>(threads);
 }
 
-World::~World() {
-  for (auto& d : drones_) {
-    if (d.in_world) dynamics_->removeRigidBody(&d.quad->body());
-  }
-  if (ground_) dynamics_->removeRigidBody(ground_.get());
+void World::reset() {
+  std::vector<ctrl::ControllerConfig> configs;
+  for (const auto& d : drones_) configs.push_back(d.controller->config());
+  tear_down();
+  build();
+  // The configurations were valid when they were set, so these cannot fail.
+  for (std::size_t i = 0; i < drones_.size(); ++i) set_controller(i, configs[i]);
 }
 
 void World::set_target(std::size_t i, const Eigen::Vector3d& p_W, std::optional<double> yaw) {
-  DroneRuntime& d = drones_[i];
+  drones_[i].waypoints.clear();
+  retarget(drones_[i], p_W, yaw);
+}
+
+void World::retarget(DroneRuntime& d, const Eigen::Vector3d& p_W, std::optional<double> yaw) {
   d.setpoint.p_W = p_W;
   if (yaw) d.setpoint.yaw = *yaw;
   d.target_changed_at = time();
   d.position_at_change = d.quad->state().p_W;
 }
 
+void World::append_waypoint(std::size_t i, const Eigen::Vector3d& p_W) { drones_[i].waypoints.push_back(p_W); }
+
+void World::advance_waypoints() {
+  for (DroneRuntime& d : drones_) {
+    if (d.waypoints.empty() || d.crashed) continue;
+    if ((d.quad->state().p_W - d.setpoint.p_W).norm() > kWaypointRadius) continue;
+    const Eigen::Vector3d next = d.waypoints.front();
+    d.waypoints.pop_front();
+    retarget(d, next, std::nullopt);
+  }
+}
+
+std::string World::set_controller(std::size_t i, const ctrl::ControllerConfig& config) {
+  const double physics_hz = scene_->world.physics_hz;
+  if (const std::string why = ctrl::validate(config); !why.empty()) return why;
+  if (!ctrl::divides_rate(config.rate_hz, physics_hz)) {
+    return "rate_hz (" + ctrl::format_number(config.rate_hz) + ") must divide the physics rate (" +
+           ctrl::format_number(physics_hz) + " Hz) evenly";
+  }
+  DroneRuntime& d = drones_[i];
+  const ctrl::ControllerConfig& old = d.controller->config();
+  if (config.type == old.type && config.rate_hz == old.rate_hz && config.position_rate_hz == old.position_rate_hz &&
+      config.type != ctrl::ControllerType::lqr) {
+    d.controller->set_config(config);
+  } else {
+    try {
+      d.controller = ctrl::make_controller(config, d.desc->model->vehicle(scene_->world.gravity));
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+  }
+  const long every = std::lround(physics_hz / config.rate_hz);
+  if (every != d.control_every) {
+    // A new rate: the schedule restarts now, so the next tick is a control tick.
+    d.control_every = every;
+    d.control_phase = tick_ % every;
+  }
+  return {};
+}
+
+void World::push(std::size_t i, const Eigen::Vector3d& force_W, double duration) {
+  DroneRuntime& d = drones_[i];
+  d.push_force = force_W;
+  d.push_until_tick = tick_ + std::max(1L, std::lround(duration / dt_));
+}
+
+void World::set_wind(const WindDesc& wind) {
+  wind_desc_ = wind;
+  if (wind_desc_.turbulence <= 0.0) gust_.setZero();
+  wind_ = wind_desc_.velocity + gust_;
+}
+
 void World::fire_events() {
   const auto& events = scene_->events;
   while (next_event_ < events.size() && events[next_event_].tick <= tick_) {
     const EventDesc& e = events[next_event_++];
-    DroneRuntime& d = drones_[e.drone];
     if (e.kind == EventDesc::Kind::push) {
-      d.push_force = e.force;
-      d.push_until_tick = tick_ + std::max(1L, std::lround(e.duration / dt_));
+      push(e.drone, e.force, e.duration);
     } else {
       set_target(e.drone, e.target, e.yaw);
     }
@@ -115,7 +199,7 @@ void World::fire_events() {
 }
 
 void World::update_wind() {
-  const WindDesc& w = scene_->world.wind;
+  const WindDesc& w = wind_desc_;
   if (w.turbulence <= 0.0) return;
   // Ornstein-Uhlenbeck gusts: stationary std. dev. `turbulence`, correlation time tau.
   const double a = std::exp(-dt_ / w.turbulence_tau);
@@ -142,7 +226,7 @@ bool World::advance(std::size_t i) {
     mark_crashed(d, finite ? "diverged (runaway state)" : "diverged (non-finite state)");
     return false;
   }
-  if (!d.crashed && tick_ % d.control_every == 0) {
+  if (!d.crashed && tick_ % d.control_every == d.control_phase) {
     d.last_wrench = d.controller->update(q.state(), d.setpoint);
     const Allocation a = q.mixer().allocate(d.last_wrench.as_vector());
     d.last_saturated = a.saturated;
@@ -180,6 +264,7 @@ void World::step() {
   dynamics_->stepSimulation(dt_, 0);
   ++tick_;
   check_contacts();
+  advance_waypoints();
 }
 
 void World::check_contacts() {

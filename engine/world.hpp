@@ -13,6 +13,7 @@
 // they are split over N threads; results are bit-identical either way (tested).
 #pragma once
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <random>
@@ -38,6 +39,7 @@ struct DroneRuntime {
   ctrl::Wrench last_wrench;                 ///< last controller output
   bool last_saturated = false;              ///< mixer clipped the last command
   long control_every = 1;                   ///< physics ticks per controller step
+  long control_phase = 0;                   ///< the controller runs when tick % control_every == this
   Eigen::Vector3d push_force = Eigen::Vector3d::Zero();  ///< active scripted push, N
   long push_until_tick = -1;                ///< push ends before this tick
   bool crashed = false;
@@ -45,6 +47,7 @@ struct DroneRuntime {
   std::string crash_reason;
   double crash_time = -1.0;                 ///< s
   int collisions = 0;                       ///< bumps with other drones (contact after >= 0.2 s apart)
+  std::deque<Eigen::Vector3d> waypoints;    ///< flown in order after the current target, m
   double target_changed_at = 0.0;           ///< time of the last setpoint change, s
   Eigen::Vector3d position_at_change = Eigen::Vector3d::Zero();  ///< position then, m
 };
@@ -67,15 +70,39 @@ class World {
   const Eigen::Vector3d& wind() const { return wind_; }
 
   std::size_t size() const { return drones_.size(); }
-  DroneRuntime& drone(std::size_t i) { return drones_[i]; }
   const DroneRuntime& drone(std::size_t i) const { return drones_[i]; }
+  /// The Bullet body itself, for tests and fault injection (not for control code).
+  btRigidBody& body(std::size_t i) { return drones_[i].quad->body(); }
   btDiscreteDynamicsWorld& bullet() { return *dynamics_; }
 
-  /// Sets a drone's position reference now (GUI clicks and target events).
+  // Commands. They take effect from the next step(); the Session calls them at tick boundaries.
+
+  /// Sets a drone's position reference now (GUI clicks and target events); clears its waypoints.
   void set_target(std::size_t i, const Eigen::Vector3d& p_W, std::optional<double> yaw = std::nullopt);
+  /// Appends a waypoint: flown once the drone is within kWaypointRadius of the current target.
+  void append_waypoint(std::size_t i, const Eigen::Vector3d& p_W);
+  /// Replaces a drone's controller configuration. Validates it (finite, in range, rates that
+  /// divide the physics rate, an LQR design that stabilises) and recomputes the schedule. Same
+  /// type and rate: the running controller takes the new gains (its integrators carry over).
+  /// Otherwise a new controller is built. On failure the old one stays; returns the reason.
+  std::string set_controller(std::size_t i, const ctrl::ControllerConfig& config);
+  /// A world-frame force on a drone's centre of mass for `duration` seconds from the next tick.
+  void push(std::size_t i, const Eigen::Vector3d& force_W, double duration);
+  /// New steady wind and turbulence (the gust state carries over).
+  void set_wind(const WindDesc& wind);
+  const WindDesc& wind_desc() const { return wind_desc_; }
+  /// Back to the scene's initial state and seed, keeping each drone's current controller
+  /// configuration (tuned gains survive a reset, as in a person's tuning session).
+  void reset();
+
+  static constexpr double kWaypointRadius = 0.1;  ///< m
 
  private:
+  void build();
+  void tear_down();
+  void retarget(DroneRuntime& d, const Eigen::Vector3d& p_W, std::optional<double> yaw);
   void fire_events();
+  void advance_waypoints();
   void update_wind();
   void check_contacts();
   void mark_crashed(DroneRuntime& d, const std::string& why);
@@ -83,9 +110,11 @@ class World {
   bool advance(std::size_t i);
 
   const Scene* scene_;
+  std::uint64_t seed_;
   double dt_;
   long tick_ = 0;
   std::size_t next_event_ = 0;
+  WindDesc wind_desc_;          ///< current steady wind and turbulence
   Eigen::Vector3d wind_;        ///< steady + gust, m/s
   Eigen::Vector3d gust_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_;
@@ -99,6 +128,7 @@ class World {
   std::unique_ptr<btCollisionShape> ground_shape_;
   std::unique_ptr<btRigidBody> ground_;
   std::vector<std::unique_ptr<Airframe>> airframes_;  ///< one shape and mixer per model
+  std::map<const QuadrotorModel*, const Airframe*> airframe_of_;  ///< model -> its airframe
 
   std::vector<DroneRuntime> drones_;
   std::map<std::pair<int, int>, long> last_touch_;  ///< drone pair -> last tick they were in contact

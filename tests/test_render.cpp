@@ -160,8 +160,8 @@ namespace {
 /// Counts the frames it is given, rendering each (what capture does, without files).
 struct RenderingSink final : FrameSink {
   long frames = 0;
-  void frame(const World& world, long) override {
-    gl().renderer.render(world, world.scene().camera);
+  void frame(const Session& session, long) override {
+    gl().renderer.render(session.world(), session.scene().camera);
     ++frames;
   }
   void finish() override {}

@@ -1,0 +1,214 @@
+#include "engine/session.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "engine/telemetry.hpp"
+
+namespace dronesim {
+namespace {
+
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+DroneSummary summarise(const DroneRuntime& d, const Trace& tr) {
+  DroneSummary s;
+  s.name = d.desc->name;
+  s.model = d.desc->model->name;
+  s.controller = ctrl::to_string(d.controller->config().type);
+  s.final_position = tr.p.empty() ? d.quad->state().p_W : tr.p.back();
+  s.tracking = ctrl::tracking_metrics(tr.p, tr.ref);
+  s.step_time_s = d.target_changed_at;
+  // The step runs from the last change of reference to the end of the run.
+  std::size_t from = 0;
+  while (from < tr.t.size() && tr.t[from] < d.target_changed_at - 1e-9) ++from;
+  const std::vector<double> t(tr.t.begin() + static_cast<long>(from), tr.t.end());
+  const std::vector<Eigen::Vector3d> p(tr.p.begin() + static_cast<long>(from), tr.p.end());
+  s.step = ctrl::step_metrics_3d(t, p, d.position_at_change, d.setpoint.p_W);
+  s.crashed = d.crashed;
+  s.crash_reason = d.crash_reason;
+  s.crash_time_s = d.crash_time;
+  s.collisions = d.collisions;
+  s.state_cost = d.controller->diagnostics().state_cost;
+  s.control_cost = d.controller->diagnostics().control_cost;
+  return s;
+}
+
+}  // namespace
+
+Session::Session(const Scene& scene, const SessionOptions& options)
+    : scene_(&scene),
+      seed_(options.seed.value_or(scene.seed)),
+      options_(options),
+      world_(std::make_unique<World>(scene, seed_)),
+      traces_(world_->size()),
+      log_every_(std::lround(scene.world.physics_hz / scene.world.log_hz)),
+      start_wall_(wall_now()) {
+  if (!options.out_dir.empty()) {
+    std::filesystem::create_directories(options.out_dir);
+    telemetry_ = std::make_unique<TelemetryWriter>(options.out_dir + "/telemetry.csv");
+  }
+  log();
+}
+
+Session::~Session() = default;
+
+void Session::submit(Command command) { pending_.push_back(std::move(command)); }
+
+void Session::add_frame_sink(FrameSink* sink, double fps) {
+  sinks_.push_back({sink, fps, 0});
+  frames();  // frame 0 shows the start
+}
+
+bool Session::input_pending() const {
+  for (const TickListener* l : listeners_) {
+    if (l->has_pending_input()) return true;
+  }
+  return false;
+}
+
+void Session::apply(const Command& command) {
+  World& w = *world_;
+  std::visit(
+      [&](const auto& c) {
+        using T = std::decay_t<decltype(c)>;
+        if constexpr (std::is_same_v<T, cmd::SetTarget>) {
+          w.set_target(c.drone, c.p_W, c.yaw);
+        } else if constexpr (std::is_same_v<T, cmd::AppendWaypoint>) {
+          w.append_waypoint(c.drone, c.p_W);
+        } else if constexpr (std::is_same_v<T, cmd::SetController>) {
+          const std::string why = w.set_controller(c.drone, c.config);
+          if (!why.empty()) messages_.push_back(w.drone(c.drone).desc->name + ": controller kept: " + why);
+        } else if constexpr (std::is_same_v<T, cmd::SetWind>) {
+          w.set_wind(c.wind);
+        } else if constexpr (std::is_same_v<T, cmd::Push>) {
+          w.push(c.drone, c.force_W, c.duration);
+        } else if constexpr (std::is_same_v<T, cmd::Pause>) {
+          paused_ = c.paused;
+        } else if constexpr (std::is_same_v<T, cmd::SingleStep>) {
+          single_step_ = true;
+        } else if constexpr (std::is_same_v<T, cmd::Reset>) {
+          w.reset();
+          for (Trace& t : traces_) t = Trace{};
+          log();
+        }
+      },
+      command);
+}
+
+bool Session::step() {
+  for (TickListener* l : listeners_) l->before_tick(*this);
+  // Commands queued while applying (none today) wait for the next boundary.
+  std::vector<Command> now;
+  now.swap(pending_);
+  for (const Command& c : now) apply(c);
+  if (paused_ && !single_step_) return false;
+  single_step_ = false;
+  world_->step();
+  ++ticks_;
+  if (world_->tick() % log_every_ == 0) log();
+  frames();
+  return true;
+}
+
+long Session::step_until(double t) {
+  long taken = 0;
+  while (world_->time() < t - 0.5 * world_->dt()) {
+    if (!step()) break;
+    ++taken;
+  }
+  return taken;
+}
+
+void Session::log() {
+  const World& w = *world_;
+  if (telemetry_) telemetry_->write(w);
+  const double t = w.time();
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    Trace& tr = traces_[i];
+    tr.t.push_back(t);
+    tr.p.push_back(w.drone(i).quad->state().p_W);
+    tr.ref.push_back(w.drone(i).setpoint.p_W);
+    // A bounded history (the window): drop the older half once it holds twice the span.
+    if (options_.trace_seconds > 0.0 && t - tr.t.front() > 2.0 * options_.trace_seconds) {
+      const auto cut = static_cast<long>(tr.t.size() / 2);
+      tr.t.erase(tr.t.begin(), tr.t.begin() + cut);
+      tr.p.erase(tr.p.begin(), tr.p.begin() + cut);
+      tr.ref.erase(tr.ref.begin(), tr.ref.begin() + cut);
+    }
+  }
+}
+
+void Session::frames() {
+  const double hz = scene_->world.physics_hz;
+  for (Sink& s : sinks_) {
+    if (ticks_ == std::llround(static_cast<double>(s.next) * hz / s.fps)) s.sink->frame(*this, s.next++);
+  }
+}
+
+double Session::wall_seconds() const { return wall_now() - start_wall_; }
+
+RunSummary Session::summary() const {
+  const World& w = *world_;
+  RunSummary summary;
+  summary.scene = scene_->name;
+  summary.sim_time_s = w.time();
+  summary.wall_time_s = wall_seconds();
+  summary.real_time_factor = summary.wall_time_s > 0.0 ? w.time() / summary.wall_time_s : 0.0;
+  summary.physics_hz = scene_->world.physics_hz;
+  summary.seed = seed_;
+  for (std::size_t i = 0; i < w.size(); ++i) summary.drones.push_back(summarise(w.drone(i), traces_[i]));
+  return summary;
+}
+
+RunSummary Session::finish() {
+  const RunSummary s = summary();
+  for (Sink& sink : sinks_) sink.sink->finish();
+  if (telemetry_) {
+    telemetry_->commit();
+    telemetry_.reset();
+    write_file_atomically(options_.out_dir + "/summary.json", to_json(s).dump(2) + "\n");
+  }
+  return s;
+}
+
+nlohmann::json to_json(const RunSummary& s) {
+  nlohmann::json j;
+  j["scene"] = s.scene;
+  j["sim_time_s"] = s.sim_time_s;
+  j["wall_time_s"] = s.wall_time_s;
+  j["real_time_factor"] = s.real_time_factor;
+  j["physics_hz"] = s.physics_hz;
+  j["seed"] = s.seed;
+  j["drones"] = nlohmann::json::array();
+  for (const DroneSummary& d : s.drones) {
+    nlohmann::json o;
+    o["name"] = d.name;
+    o["model"] = d.model;
+    o["controller"] = d.controller;
+    o["final_position"] = {d.final_position.x(), d.final_position.y(), d.final_position.z()};
+    o["final_error_m"] = number_or_null(d.tracking.final_error);
+    o["rms_error_m"] = number_or_null(d.tracking.rms_error);
+    o["max_error_m"] = number_or_null(d.tracking.max_error);
+    o["overshoot_pct"] = number_or_null(d.step.overshoot_pct);
+    o["rise_time_s"] = number_or_null(d.step.rise_time_s);
+    o["settling_time_s"] = number_or_null(d.step.settling_time_s);
+    o["steady_state_error_m"] = number_or_null(d.step.steady_state_error);
+    o["step_time_s"] = d.step_time_s;
+    o["crashed"] = d.crashed;
+    o["crash_reason"] = d.crashed ? nlohmann::json(d.crash_reason) : nlohmann::json(nullptr);
+    o["crash_time_s"] = d.crashed ? nlohmann::json(d.crash_time_s) : nlohmann::json(nullptr);
+    o["collisions"] = d.collisions;
+    if (d.controller == "lqr") {
+      o["lqr_cost"] = {{"state", d.state_cost}, {"control", d.control_cost}, {"total", d.state_cost + d.control_cost}};
+    }
+    j["drones"].push_back(std::move(o));
+  }
+  return j;
+}
+
+}  // namespace dronesim
