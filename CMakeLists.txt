@@ -30,6 +30,7 @@ set(DRONESIM_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
 add_subdirectory(controllers)
 add_subdirectory(drones)
 add_subdirectory(engine)
+add_subdirectory(render)
 add_subdirectory(app)
 add_subdirectory(bench)
 

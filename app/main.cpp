@@ -12,7 +12,7 @@
 
 #include "drones/input_error.hpp"
 #include "engine/analyze.hpp"
-#include "engine/capture.hpp"
+#include "render/capture.hpp"
 #include "engine/runner.hpp"
 #include "engine/tuning.hpp"
 #include "engine/scene.hpp"

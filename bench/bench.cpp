@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/gl_context.hpp"
-#include "engine/renderer.hpp"
+#include "render/gl_context.hpp"
+#include "render/renderer.hpp"
 #include "engine/scene.hpp"
 #include "engine/telemetry.hpp"
 #include "engine/world.hpp"

@@ -5,6 +5,7 @@ add_library(dronesim_engine
   parallel.cpp
   telemetry.cpp
   session.cpp
+  snapshot.cpp
   runner.cpp
   analyze.cpp
   tuning.cpp
@@ -14,15 +15,3 @@ target_compile_definitions(dronesim_engine PRIVATE DRONESIM_SOURCE_ROOT="${DRONE
 find_package(Threads REQUIRED)
 target_link_libraries(dronesim_engine PUBLIC dronesim_drones nlohmann_json::nlohmann_json Threads::Threads)
 
-# Rendering: kept apart so that `dronesim run` without frames needs no GL at run time.
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
-find_package(assimp REQUIRED)
-find_package(PNG REQUIRED)
-add_library(dronesim_render
-  gl_context.cpp
-  image.cpp
-  renderer.cpp
-  capture.cpp
-)
-target_compile_definitions(dronesim_render PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")
-target_link_libraries(dronesim_render PUBLIC dronesim_engine PNG::PNG PRIVATE PkgConfig::EPOXY assimp::assimp)

@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <memory>
 
-#include "engine/capture.hpp"
-#include "engine/gl_context.hpp"
-#include "engine/image.hpp"
-#include "engine/renderer.hpp"
+#include "render/capture.hpp"
+#include "render/gl_context.hpp"
+#include "render/image.hpp"
+#include "render/renderer.hpp"
 #include "engine/runner.hpp"
 #include "engine/world.hpp"
 #include "support.hpp"

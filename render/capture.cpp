@@ -1,4 +1,4 @@
-#include "engine/capture.hpp"
+#include "render/capture.hpp"
 
 #include <unistd.h>
 

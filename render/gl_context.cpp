@@ -1,4 +1,4 @@
-#include "engine/gl_context.hpp"
+#include "render/gl_context.hpp"
 
 // epoxy's headers, not the Khronos ones: the two clash in one translation unit.
 #include <epoxy/egl.h>

@@ -1,4 +1,4 @@
-#include "engine/renderer.hpp"
+#include "render/renderer.hpp"
 
 #include <epoxy/gl.h>
 
@@ -6,6 +6,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -22,24 +23,29 @@ using Vec3 = Eigen::Vector3f;
 
 constexpr int kShadowSize = 2048;
 
+// Instanced: per instance a model matrix (locations 2-5), a colour and an emissive factor.
 const char* kMeshVS = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
-uniform mat4 u_model, u_view_proj, u_light_vp;
-out vec3 v_normal; out vec3 v_world; out vec4 v_light;
+layout(location = 2) in mat4 i_model;
+layout(location = 6) in vec3 i_color;
+layout(location = 7) in float i_emissive;
+uniform mat4 u_view_proj, u_light_vp;
+out vec3 v_normal; out vec3 v_world; out vec4 v_light; out vec3 v_color; out float v_emissive;
 void main() {
-  vec4 w = u_model * vec4(a_pos, 1.0);
+  vec4 w = i_model * vec4(a_pos, 1.0);
   v_world = w.xyz;
-  v_normal = mat3(u_model) * a_normal;
+  v_normal = mat3(i_model) * a_normal;
   v_light = u_light_vp * w;
+  v_color = i_color;
+  v_emissive = i_emissive;
   gl_Position = u_view_proj * w;
 })";
 
 // Lambert + Blinn-Phong with a 3x3 PCF shadow lookup; `u_ground` switches to the grid.
 const char* kMeshFS = R"(#version 330 core
-in vec3 v_normal; in vec3 v_world; in vec4 v_light;
-uniform vec3 u_color, u_light_dir, u_eye;
-uniform float u_emissive;
+in vec3 v_normal; in vec3 v_world; in vec4 v_light; in vec3 v_color; in float v_emissive;
+uniform vec3 u_light_dir, u_eye;
 uniform int u_ground, u_shadows;
 uniform sampler2DShadow u_shadow_map;
 out vec4 frag;
@@ -57,7 +63,7 @@ void main() {
   vec3 n = normalize(v_normal);
   vec3 to_eye = normalize(u_eye - v_world);
   if (dot(n, to_eye) < 0.0) n = -n;  // two-sided: the meshes need no consistent winding
-  vec3 base = u_color;
+  vec3 base = v_color;
   if (u_ground == 1) {
     vec2 g = v_world.xy;
     vec2 f1 = abs(fract(g - 0.5) - 0.5) / fwidth(g);
@@ -74,13 +80,14 @@ void main() {
   float spec = u_ground == 1 ? 0.0 : pow(max(dot(n, normalize(l + to_eye)), 0.0), 32.0) * 0.25;
   float sh = shadow();
   vec3 lit = base * (0.35 + 0.65 * diffuse * sh) + vec3(spec * sh);
-  frag = vec4(mix(lit, u_color, u_emissive), 1.0);
+  frag = vec4(mix(lit, v_color, v_emissive), 1.0);
 })";
 
 const char* kDepthVS = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
-uniform mat4 u_model, u_light_vp;
-void main() { gl_Position = u_light_vp * u_model * vec4(a_pos, 1.0); })";
+layout(location = 2) in mat4 i_model;
+uniform mat4 u_light_vp;
+void main() { gl_Position = u_light_vp * i_model * vec4(a_pos, 1.0); })";
 const char* kDepthFS = R"(#version 330 core
 void main() {})";
 
@@ -185,33 +192,6 @@ MeshGpu load_mesh(const std::string& path) {
   return upload_mesh(data);
 }
 
-Mat4 look_at(const Vec3& eye, const Vec3& target, const Vec3& up) {
-  const Vec3 f = (target - eye).normalized();
-  Vec3 s = f.cross(up);
-  if (s.norm() < 1e-6f) s = f.cross(Vec3::UnitY());
-  s.normalize();
-  const Vec3 u = s.cross(f);
-  Mat4 m = Mat4::Identity();
-  m.block<1, 3>(0, 0) = s.transpose();
-  m.block<1, 3>(1, 0) = u.transpose();
-  m.block<1, 3>(2, 0) = -f.transpose();
-  m(0, 3) = -s.dot(eye);
-  m(1, 3) = -u.dot(eye);
-  m(2, 3) = f.dot(eye);
-  return m;
-}
-
-Mat4 perspective(float fov_y, float aspect, float near, float far) {
-  const float t = 1.0f / std::tan(fov_y / 2);
-  Mat4 m = Mat4::Zero();
-  m(0, 0) = t / aspect;
-  m(1, 1) = t;
-  m(2, 2) = (far + near) / (near - far);
-  m(2, 3) = 2 * far * near / (near - far);
-  m(3, 2) = -1;
-  return m;
-}
-
 Mat4 ortho(float half, float near, float far) {
   Mat4 m = Mat4::Identity();
   m(0, 0) = m(1, 1) = 1.0f / half;
@@ -227,14 +207,34 @@ Mat4 transform(const Eigen::Matrix3f& R, const Vec3& t, const Vec3& scale) {
   return m;
 }
 
+/// One instance of a mesh: model matrix (column-major), colour, emissive factor.
+struct Instance {
+  float model[16];
+  float color[3];
+  float emissive;
+};
+static_assert(sizeof(Instance) == 20 * sizeof(float));
+
+Instance instance(const Mat4& model, const Vec3& color, float emissive) {
+  Instance it{};
+  std::copy(model.data(), model.data() + 16, it.model);
+  std::copy(color.data(), color.data() + 3, it.color);
+  it.emissive = emissive;
+  return it;
+}
+
 }  // namespace
 
 struct Renderer::Gpu {
   GLuint fbo = 0, color = 0, depth = 0;
   GLuint shadow_fbo = 0, shadow_tex = 0;
   GLuint mesh_prog = 0, depth_prog = 0, sky_prog = 0, line_prog = 0;
-  GLuint empty_vao = 0, line_vao = 0, line_vbo = 0;
+  GLuint empty_vao = 0, line_vao = 0, line_vbo = 0, instance_vbo = 0;
   MeshGpu body, arm, motor, prop, star, ground;
+  // Uniform locations, looked up once.
+  GLint mesh_view_proj = -1, mesh_light_vp = -1, mesh_light_dir = -1, mesh_eye = -1, mesh_ground = -1,
+        mesh_shadows = -1, mesh_shadow_map = -1;
+  GLint depth_light_vp = -1, sky_inv_view_proj = -1, line_view_proj = -1, line_color = -1;
 };
 
 std::string default_mesh_dir() {
@@ -245,17 +245,7 @@ std::string default_mesh_dir() {
 Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
     : options_(options), gpu_(std::make_unique<Gpu>()) {
   Gpu& g = *gpu_;
-  glGenFramebuffers(1, &g.fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
-  glGenRenderbuffers(1, &g.color);
-  glBindRenderbuffer(GL_RENDERBUFFER, g.color);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, options.width, options.height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.color);
-  glGenRenderbuffers(1, &g.depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, g.depth);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, options.width, options.height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.depth);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("incomplete framebuffer");
+  make_framebuffer();
 
   glGenTextures(1, &g.shadow_tex);
   glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
@@ -275,6 +265,18 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
   g.depth_prog = program(kDepthVS, kDepthFS);
   g.sky_prog = program(kSkyVS, kSkyFS);
   g.line_prog = program(kLineVS, kLineFS);
+  g.mesh_view_proj = glGetUniformLocation(g.mesh_prog, "u_view_proj");
+  g.mesh_light_vp = glGetUniformLocation(g.mesh_prog, "u_light_vp");
+  g.mesh_light_dir = glGetUniformLocation(g.mesh_prog, "u_light_dir");
+  g.mesh_eye = glGetUniformLocation(g.mesh_prog, "u_eye");
+  g.mesh_ground = glGetUniformLocation(g.mesh_prog, "u_ground");
+  g.mesh_shadows = glGetUniformLocation(g.mesh_prog, "u_shadows");
+  g.mesh_shadow_map = glGetUniformLocation(g.mesh_prog, "u_shadow_map");
+  g.depth_light_vp = glGetUniformLocation(g.depth_prog, "u_light_vp");
+  g.sky_inv_view_proj = glGetUniformLocation(g.sky_prog, "u_inv_view_proj");
+  g.line_view_proj = glGetUniformLocation(g.line_prog, "u_view_proj");
+  g.line_color = glGetUniformLocation(g.line_prog, "u_color");
+
   glGenVertexArrays(1, &g.empty_vao);
   glGenVertexArrays(1, &g.line_vao);
   glGenBuffers(1, &g.line_vbo);
@@ -282,6 +284,7 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
   glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
+  glGenBuffers(1, &g.instance_vbo);
 
   g.body = load_mesh(mesh_dir + "/body.obj");
   g.arm = load_mesh(mesh_dir + "/arm.obj");
@@ -295,12 +298,40 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
   glBindVertexArray(0);
 }
 
+void Renderer::make_framebuffer() {
+  Gpu& g = *gpu_;
+  if (g.fbo) {
+    glDeleteRenderbuffers(1, &g.color);
+    glDeleteRenderbuffers(1, &g.depth);
+    glDeleteFramebuffers(1, &g.fbo);
+  }
+  glGenFramebuffers(1, &g.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glGenRenderbuffers(1, &g.color);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, options_.width, options_.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.color);
+  glGenRenderbuffers(1, &g.depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, g.depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, options_.width, options_.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("incomplete framebuffer");
+}
+
+void Renderer::resize(int width, int height) {
+  if (width == options_.width && height == options_.height) return;
+  options_.width = width;
+  options_.height = height;
+  make_framebuffer();
+}
+
 Renderer::~Renderer() {
   Gpu& g = *gpu_;
   for (MeshGpu* m : {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.ground}) {
     glDeleteBuffers(1, &m->vbo);
     glDeleteVertexArrays(1, &m->vao);
   }
+  glDeleteBuffers(1, &g.instance_vbo);
   glDeleteBuffers(1, &g.line_vbo);
   glDeleteVertexArrays(1, &g.line_vao);
   glDeleteVertexArrays(1, &g.empty_vao);
@@ -312,48 +343,38 @@ Renderer::~Renderer() {
   glDeleteFramebuffers(1, &g.fbo);
 }
 
-void Renderer::remember_positions(const World& world, double keep_seconds) {
-  if (trails_.size() != world.size()) trails_.assign(world.size(), {});
-  if (world.time() == last_trail_time_) return;
-  last_trail_time_ = world.time();
-  for (std::size_t i = 0; i < world.size(); ++i) {
-    auto& t = trails_[i];
-    t.push_back(world.drone(i).quad->state().p_W.cast<float>());
-    trail_times_.resize(world.size());
-    trail_times_[i].push_back(world.time());
-    while (!trail_times_[i].empty() && trail_times_[i].front() < world.time() - keep_seconds) {
-      trail_times_[i].pop_front();
-      t.pop_front();
-    }
+namespace {
+
+/// Points a mesh's VAO at `count` instances starting at instance `first` of the bound buffer.
+void bind_instances(const MeshGpu& mesh, GLuint buffer, std::size_t first) {
+  glBindVertexArray(mesh.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, buffer);
+  const auto stride = static_cast<GLsizei>(sizeof(Instance));
+  const std::size_t base = first * sizeof(Instance);
+  for (GLuint c = 0; c < 4; ++c) {
+    glVertexAttribPointer(2 + c, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(base + c * 4 * sizeof(float)));
+    glVertexAttribDivisor(2 + c, 1);
+    glEnableVertexAttribArray(2 + c);
   }
+  glVertexAttribPointer(6, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(base + 16 * sizeof(float)));
+  glVertexAttribDivisor(6, 1);
+  glEnableVertexAttribArray(6);
+  glVertexAttribPointer(7, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(base + 19 * sizeof(float)));
+  glVertexAttribDivisor(7, 1);
+  glEnableVertexAttribArray(7);
 }
 
-Image Renderer::render(const World& world, const CameraDesc& cam) {
-  Gpu& g = *gpu_;
-  remember_positions(world, cam.trail_seconds);
+}  // namespace
 
-  // Camera.
-  Vec3 eye = cam.position.cast<float>(), target = cam.look_at.cast<float>();
-  if (cam.mode == "follow") {
-    const int i = world.scene().drone_index(cam.follow);
-    const ctrl::State s = world.drone(i >= 0 ? i : 0).quad->state();
-    const Eigen::Vector3d fwd = s.q_WB * Eigen::Vector3d::UnitX();
-    Eigen::Vector3d heading(fwd.x(), fwd.y(), 0.0);
-    heading = heading.norm() > 1e-6 ? Eigen::Vector3d(heading.normalized()) : Eigen::Vector3d::UnitX();
-    target = s.p_W.cast<float>();
-    eye = (s.p_W - cam.distance * heading + Eigen::Vector3d(0, 0, 0.35 * cam.distance)).cast<float>();
-  } else if (cam.mode == "orbit") {
-    const double a = 2.0 * M_PI * world.time() / cam.orbit_period;
-    eye = (cam.look_at + cam.distance * Eigen::Vector3d(std::cos(a), std::sin(a), 0.4)).cast<float>();
-  }
-  const float aspect = static_cast<float>(options_.width) / static_cast<float>(options_.height);
-  const Mat4 view_proj =
-      perspective(static_cast<float>(cam.fov_deg * M_PI / 180.0), aspect, 0.02f, 300.0f) * look_at(eye, target, Vec3::UnitZ());
+void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc& look) {
+  Gpu& g = *gpu_;
+  const Vec3 eye = camera.eye().cast<float>();
+  const Mat4 view_proj = (camera.projection() * camera.view()).cast<float>();
 
   // Light: a sun from above, its orthographic view covering every drone and target.
   Vec3 lo = Vec3::Constant(1e9f), hi = Vec3::Constant(-1e9f);
-  for (std::size_t i = 0; i < world.size(); ++i) {
-    for (const Eigen::Vector3d& p : {world.drone(i).quad->state().p_W, world.drone(i).setpoint.p_W}) {
+  for (const DroneSnapshot& d : snap.drones) {
+    for (const Eigen::Vector3d& p : {d.p_W, d.target}) {
       lo = lo.cwiseMin(p.cast<float>());
       hi = hi.cwiseMax(p.cast<float>());
     }
@@ -363,66 +384,82 @@ Image Renderer::render(const World& world, const CameraDesc& cam) {
   const float radius = 0.5f * (hi - lo).norm() + 1.0f;
   const Vec3 light_dir = Vec3(-0.25f, -0.18f, -1.0f).normalized();
   const Mat4 light_vp = ortho(radius, 0.1f, 4.0f * radius + 20.0f) *
-                        look_at(centre - light_dir * (2.0f * radius + 10.0f), centre, Vec3::UnitY());
+                        look_at((centre - light_dir * (2.0f * radius + 10.0f)).cast<double>(), centre.cast<double>(),
+                                Eigen::Vector3d::UnitY())
+                            .cast<float>();
 
-  // Every drone part as (mesh, model matrix, colour, emissive).
-  struct Item {
-    const MeshGpu* mesh;
-    Mat4 model;
-    Vec3 color;
-    float emissive;
-  };
-  std::vector<Item> items;
-  items.reserve(world.size() * 14);
-  for (std::size_t i = 0; i < world.size(); ++i) {
-    const DroneRuntime& d = world.drone(i);
-    const QuadrotorModel& m = d.quad->model();
-    const ctrl::State s = d.quad->state();
-    const Eigen::Matrix3f R = s.q_WB.toRotationMatrix().cast<float>();
-    const Vec3 p = s.p_W.cast<float>();
-    const float L = static_cast<float>(m.arm_length());
-    const Vec3 color = d.desc->color.cast<float>();
-    items.push_back({&g.body, transform(R, p, Vec3::Constant(L)), color, 0.0f});
+  // Instances grouped by mesh: [body][arm][motor][prop] cast shadows, then [star] (markers).
+  enum Group { kBody, kArm, kMotor, kProp, kStar, kGroups };
+  std::vector<Instance> groups[kGroups];
+  const std::size_t n = snap.drones.size();
+  groups[kBody].reserve(n);
+  for (int k : {kArm, kMotor, kProp}) groups[k].reserve(4 * n);
+  for (const DroneSnapshot& d : snap.drones) {
+    const Eigen::Matrix3f R = d.q_WB.toRotationMatrix().cast<float>();
+    const Vec3 p = d.p_W.cast<float>();
+    const float L = static_cast<float>(d.arm_length);
+    // A crashed drone is drawn dark, so it stands out in a swarm.
+    const Vec3 color = d.crashed ? Vec3(0.15f, 0.15f, 0.15f) : Vec3(d.color.cast<float>());
+    groups[kBody].push_back(instance(transform(R, p, Vec3::Constant(L)), color, 0.0f));
     for (int r = 0; r < 4; ++r) {
-      const Vec3 rp = m.rotor_positions.col(r).cast<float>();
+      const Vec3 rp = d.rotor_positions.col(r).cast<float>();
       const float yaw = std::atan2(rp.y(), rp.x());
       const float len = rp.head<2>().norm();
       const Eigen::Matrix3f Rz = Eigen::AngleAxisf(yaw, Vec3::UnitZ()).toRotationMatrix();
-      items.push_back({&g.arm, transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f});
+      groups[kArm].push_back(instance(transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f));
       const Vec3 pod = p + R * rp;
-      items.push_back({&g.motor, transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f});
-      const float angle = static_cast<float>(std::fmod(d.quad->rotor_angles()[r], 2.0 * M_PI));
+      groups[kMotor].push_back(instance(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f));
+      const float angle = static_cast<float>(std::fmod(d.rotor_angles[r], 2.0 * M_PI));
       const Eigen::Matrix3f Rp = R * Eigen::AngleAxisf(angle, Vec3::UnitZ()).toRotationMatrix();
-      const float pr = static_cast<float>(m.prop_radius);
-      const Vec3 prop_colour = m.spins[r] > 0 ? Vec3(0.08f, 0.08f, 0.1f) : Vec3(0.85f, 0.85f, 0.88f);
-      items.push_back({&g.prop, transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f});
+      const float pr = static_cast<float>(d.prop_radius);
+      const Vec3 prop_colour = d.spins[r] > 0 ? Vec3(0.08f, 0.08f, 0.1f) : Vec3(0.85f, 0.85f, 0.88f);
+      groups[kProp].push_back(instance(transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f));
     }
-    if (cam.targets) {
-      // The star stands upright and turns to face the camera.
-      const Vec3 tp = d.setpoint.p_W.cast<float>();
-      const float face = std::atan2(eye.y() - tp.y(), eye.x() - tp.x()) + static_cast<float>(M_PI / 2);
+    if (look.targets) {
+      // The star stands upright and turns to face the camera; waypoints get smaller ones.
       const float size = std::max(0.06f, 0.45f * L);
-      items.push_back({&g.star, transform(Eigen::AngleAxisf(face, Vec3::UnitZ()).toRotationMatrix(), tp, Vec3::Constant(size)),
-                       Vec3(1.0f, 0.55f, 0.05f), 0.55f});
+      const auto star = [&](const Eigen::Vector3d& at, float scale, const Vec3& c) {
+        const Vec3 tp = at.cast<float>();
+        const float face = std::atan2(eye.y() - tp.y(), eye.x() - tp.x()) + static_cast<float>(M_PI / 2);
+        groups[kStar].push_back(instance(
+            transform(Eigen::AngleAxisf(face, Vec3::UnitZ()).toRotationMatrix(), tp, Vec3::Constant(scale * size)), c, 0.55f));
+      };
+      star(d.target, d.selected ? 1.3f : 1.0f, d.selected ? Vec3(1.0f, 0.85f, 0.1f) : Vec3(1.0f, 0.55f, 0.05f));
+      for (const Eigen::Vector3d& w : d.waypoints) star(w, 0.6f, Vec3(1.0f, 0.7f, 0.3f));
     }
   }
+  const MeshGpu* meshes[kGroups] = {&g.body, &g.arm, &g.motor, &g.prop, &g.star};
+  // One buffer for every instance, plus the ground's identity instance at the end.
+  std::size_t offsets[kGroups + 1];
+  std::vector<Instance> all;
+  all.reserve(5 * n + 16);
+  for (int k = 0; k < kGroups; ++k) {
+    offsets[k] = all.size();
+    all.insert(all.end(), groups[k].begin(), groups[k].end());
+  }
+  offsets[kGroups] = all.size();
+  all.push_back(instance(Mat4::Identity(), Vec3(0.62f, 0.68f, 0.6f), 0.0f));
+  glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(Instance)), all.data(), GL_STREAM_DRAW);
+  const auto draw_group = [&](int k) {
+    if (groups[k].empty()) return;
+    bind_instances(*meshes[k], g.instance_vbo, offsets[k]);
+    glDrawArraysInstanced(GL_TRIANGLES, 0, meshes[k]->count, static_cast<GLsizei>(groups[k].size()));
+  };
 
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDisable(GL_SCISSOR_TEST);
 
-  // Shadow pass.
-  if (cam.shadows) {
+  // Shadow pass: markers cast no shadow.
+  if (look.shadows) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
     glViewport(0, 0, kShadowSize, kShadowSize);
     glClear(GL_DEPTH_BUFFER_BIT);
     glUseProgram(g.depth_prog);
-    glUniformMatrix4fv(glGetUniformLocation(g.depth_prog, "u_light_vp"), 1, GL_FALSE, light_vp.data());
-    for (const Item& it : items) {
-      if (it.emissive > 0.0f) continue;  // markers cast no shadow
-      glUniformMatrix4fv(glGetUniformLocation(g.depth_prog, "u_model"), 1, GL_FALSE, it.model.data());
-      glBindVertexArray(it.mesh->vao);
-      glDrawArrays(GL_TRIANGLES, 0, it.mesh->count);
-    }
+    glUniformMatrix4fv(g.depth_light_vp, 1, GL_FALSE, light_vp.data());
+    for (int k : {kBody, kArm, kMotor, kProp}) draw_group(k);
   }
 
   // Main pass.
@@ -433,67 +470,63 @@ Image Renderer::render(const World& world, const CameraDesc& cam) {
 
   glUseProgram(g.sky_prog);
   const Mat4 inv = view_proj.inverse();
-  glUniformMatrix4fv(glGetUniformLocation(g.sky_prog, "u_inv_view_proj"), 1, GL_FALSE, inv.data());
+  glUniformMatrix4fv(g.sky_inv_view_proj, 1, GL_FALSE, inv.data());
   glDepthMask(GL_FALSE);
   glBindVertexArray(g.empty_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glDepthMask(GL_TRUE);
 
   glUseProgram(g.mesh_prog);
-  const GLint u_model = glGetUniformLocation(g.mesh_prog, "u_model");
-  const GLint u_color = glGetUniformLocation(g.mesh_prog, "u_color");
-  const GLint u_emissive = glGetUniformLocation(g.mesh_prog, "u_emissive");
-  const GLint u_ground = glGetUniformLocation(g.mesh_prog, "u_ground");
-  glUniformMatrix4fv(glGetUniformLocation(g.mesh_prog, "u_view_proj"), 1, GL_FALSE, view_proj.data());
-  glUniformMatrix4fv(glGetUniformLocation(g.mesh_prog, "u_light_vp"), 1, GL_FALSE, light_vp.data());
-  glUniform3fv(glGetUniformLocation(g.mesh_prog, "u_light_dir"), 1, light_dir.data());
-  glUniform3fv(glGetUniformLocation(g.mesh_prog, "u_eye"), 1, eye.data());
-  glUniform1i(glGetUniformLocation(g.mesh_prog, "u_shadows"), cam.shadows ? 1 : 0);
+  glUniformMatrix4fv(g.mesh_view_proj, 1, GL_FALSE, view_proj.data());
+  glUniformMatrix4fv(g.mesh_light_vp, 1, GL_FALSE, light_vp.data());
+  glUniform3fv(g.mesh_light_dir, 1, light_dir.data());
+  glUniform3fv(g.mesh_eye, 1, eye.data());
+  glUniform1i(g.mesh_shadows, look.shadows ? 1 : 0);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
-  glUniform1i(glGetUniformLocation(g.mesh_prog, "u_shadow_map"), 0);
+  glUniform1i(g.mesh_shadow_map, 0);
 
-  if (world.scene().world.ground) {
-    const Mat4 I = Mat4::Identity();
-    glUniformMatrix4fv(u_model, 1, GL_FALSE, I.data());
-    glUniform3f(u_color, 0.62f, 0.68f, 0.6f);
-    glUniform1f(u_emissive, 0.0f);
-    glUniform1i(u_ground, 1);
-    glBindVertexArray(g.ground.vao);
-    glDrawArrays(GL_TRIANGLES, 0, g.ground.count);
+  if (snap.ground) {
+    glUniform1i(g.mesh_ground, 1);
+    bind_instances(g.ground, g.instance_vbo, offsets[kGroups]);
+    glDrawArraysInstanced(GL_TRIANGLES, 0, g.ground.count, 1);
   }
-  glUniform1i(u_ground, 0);
-  for (const Item& it : items) {
-    glUniformMatrix4fv(u_model, 1, GL_FALSE, it.model.data());
-    glUniform3fv(u_color, 1, it.color.data());
-    glUniform1f(u_emissive, it.emissive);
-    glBindVertexArray(it.mesh->vao);
-    glDrawArrays(GL_TRIANGLES, 0, it.mesh->count);
-  }
+  glUniform1i(g.mesh_ground, 0);
+  for (int k = 0; k < kGroups; ++k) draw_group(k);
 
-  // Trails and the wind arrow.
+  // Trails, waypoint paths and the wind arrow.
   glUseProgram(g.line_prog);
-  glUniformMatrix4fv(glGetUniformLocation(g.line_prog, "u_view_proj"), 1, GL_FALSE, view_proj.data());
-  const GLint u_line_color = glGetUniformLocation(g.line_prog, "u_color");
+  glUniformMatrix4fv(g.line_view_proj, 1, GL_FALSE, view_proj.data());
   glBindVertexArray(g.line_vao);
   glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
   const auto draw_lines = [&](const std::vector<float>& pts, GLenum mode, const Vec3& color) {
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(), GL_STREAM_DRAW);
-    glUniform3fv(u_line_color, 1, color.data());
+    glUniform3fv(g.line_color, 1, color.data());
     glDrawArrays(mode, 0, static_cast<GLsizei>(pts.size() / 3));
   };
-  if (cam.trails) {
-    for (std::size_t i = 0; i < trails_.size(); ++i) {
-      if (trails_[i].size() < 2) continue;
+  if (look.trails) {
+    for (std::size_t i = 0; i < snap.trails.size() && i < n; ++i) {
+      if (snap.trails[i].size() < 2) continue;
       std::vector<float> pts;
-      for (const Vec3& p : trails_[i]) pts.insert(pts.end(), {p.x(), p.y(), p.z()});
-      draw_lines(pts, GL_LINE_STRIP, world.drone(i).desc->color.cast<float>() * 0.8f);
+      for (const Vec3& p : snap.trails[i]) pts.insert(pts.end(), {p.x(), p.y(), p.z()});
+      draw_lines(pts, GL_LINE_STRIP, snap.drones[i].color.cast<float>() * 0.8f);
     }
   }
-  const Vec3 wind = world.wind().cast<float>();
-  if (cam.wind_arrow && wind.norm() > 1e-3f) {
+  if (look.targets) {
+    for (const DroneSnapshot& d : snap.drones) {
+      if (d.waypoints.empty()) continue;
+      std::vector<float> pts{static_cast<float>(d.target.x()), static_cast<float>(d.target.y()),
+                             static_cast<float>(d.target.z())};
+      for (const Eigen::Vector3d& w : d.waypoints) {
+        pts.insert(pts.end(), {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())});
+      }
+      draw_lines(pts, GL_LINE_STRIP, Vec3(1.0f, 0.6f, 0.2f));
+    }
+  }
+  const Vec3 wind = snap.wind.cast<float>();
+  if (look.wind_arrow && wind.norm() > 1e-3f) {
     // From the look-at point, 0.3 m per m/s, with a two-line head.
-    const Vec3 a = target + Vec3(0, 0, 0.8f), b = a + 0.3f * wind;
+    const Vec3 a = camera.target().cast<float>() + Vec3(0, 0, 0.8f), b = a + 0.3f * wind;
     const Vec3 back = -(b - a).normalized() * 0.2f;
     const Vec3 side = (b - a).normalized().cross(Vec3::UnitZ()) * 0.1f;
     draw_lines({a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), b.x(), b.y(), b.z(), b.x() + back.x() + side.x(),
@@ -501,8 +534,12 @@ Image Renderer::render(const World& world, const CameraDesc& cam) {
                 b.y() + back.y() - side.y(), b.z() + back.z()},
                GL_LINES, Vec3(0.1f, 0.3f, 0.8f));
   }
+  glBindVertexArray(0);
+}
 
-  // Read back, bottom row first in GL, so flip.
+Image Renderer::read_back() const {
+  // Bottom row first in GL, so flip.
+  glBindFramebuffer(GL_FRAMEBUFFER, gpu_->fbo);
   Image img(options_.width, options_.height);
   std::vector<std::uint8_t> raw(static_cast<std::size_t>(options_.width) * options_.height * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -517,6 +554,29 @@ Image Renderer::render(const World& world, const CameraDesc& cam) {
     }
   }
   return img;
+}
+
+void Renderer::bind_framebuffer() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, gpu_->fbo);
+  glViewport(0, 0, options_.width, options_.height);
+}
+
+void Renderer::blit_to_window(int width, int height) const {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, gpu_->fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, options_.width, options_.height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+Image Renderer::render(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) {
+  draw(snapshot, camera, look);
+  return read_back();
+}
+
+Image Renderer::render(const World& world, const CameraDesc& look) {
+  Snapshot snap = take_snapshot(world);
+  trails_.record(snap, look.trail_seconds);
+  return render(snap, Camera::from_scene(look, snap, world.scene(), options_.width, options_.height), look);
 }
 
 }  // namespace dronesim

@@ -1,4 +1,4 @@
-#include "engine/image.hpp"
+#include "render/image.hpp"
 
 #include <png.h>
 

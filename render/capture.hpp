@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
-#include "engine/gl_context.hpp"
-#include "engine/renderer.hpp"
+#include "render/gl_context.hpp"
+#include "render/renderer.hpp"
 #include "engine/runner.hpp"
 
 namespace dronesim {

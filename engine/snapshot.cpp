@@ -1,0 +1,54 @@
+#include "engine/snapshot.hpp"
+
+#include "engine/world.hpp"
+
+namespace dronesim {
+
+Snapshot take_snapshot(const World& world) {
+  Snapshot s;
+  s.time = world.time();
+  s.ground = world.scene().world.ground;
+  s.wind = world.wind();
+  s.drones.resize(world.size());
+  for (std::size_t i = 0; i < world.size(); ++i) {
+    const DroneRuntime& d = world.drone(i);
+    const QuadrotorModel& m = d.quad->model();
+    const ctrl::State x = d.quad->state();
+    DroneSnapshot& o = s.drones[i];
+    o.p_W = x.p_W;
+    o.q_WB = x.q_WB;
+    o.color = d.desc->color;
+    o.rotor_positions = m.rotor_positions;
+    o.spins = m.spins;
+    o.rotor_angles = d.quad->rotor_angles();
+    o.arm_length = m.arm_length();
+    o.prop_radius = m.prop_radius;
+    o.target = d.setpoint.p_W;
+    o.waypoints.assign(d.waypoints.begin(), d.waypoints.end());
+    o.crashed = d.crashed;
+  }
+  return s;
+}
+
+void Trails::record(Snapshot& snapshot, double seconds) {
+  const std::size_t n = snapshot.drones.size();
+  if (points_.size() != n || snapshot.time < last_time_) {
+    points_.assign(n, {});
+    times_.assign(n, {});
+  }
+  if (snapshot.time != last_time_) {
+    last_time_ = snapshot.time;
+    for (std::size_t i = 0; i < n; ++i) {
+      points_[i].push_back(snapshot.drones[i].p_W.cast<float>());
+      times_[i].push_back(snapshot.time);
+      while (!times_[i].empty() && times_[i].front() < snapshot.time - seconds) {
+        times_[i].pop_front();
+        points_[i].pop_front();
+      }
+    }
+  }
+  snapshot.trails.resize(n);
+  for (std::size_t i = 0; i < n; ++i) snapshot.trails[i].assign(points_[i].begin(), points_[i].end());
+}
+
+}  // namespace dronesim

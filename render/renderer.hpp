@@ -1,0 +1,63 @@
+// Off-screen renderer (OpenGL 3.3 core, into a framebuffer object of its size).
+// Draws a Snapshot (never the live World): the ground with a 1 m grid, a sky gradient, each
+// drone from the meshes in assets/meshes/ (hub, one arm + motor + propeller per rotor, placed at
+// the model's rotor positions and scaled by its arm length; propellers turned to their
+// integrated angle), each in its own colour, shadows from one directional light, an orange
+// target star per drone (waypoints smaller, joined by a line), optional trails and a wind arrow.
+// Parts are drawn instanced: one draw call per mesh and pass, whatever the number of drones.
+// Needs a current GL context (HeadlessGl or a GLFW window).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "engine/snapshot.hpp"
+#include "engine/world.hpp"
+#include "render/camera.hpp"
+#include "render/image.hpp"
+
+namespace dronesim {
+
+struct RenderOptions {
+  int width = 640;   ///< pixels
+  int height = 480;  ///< pixels
+};
+
+class Renderer {
+ public:
+  Renderer(const RenderOptions& options, const std::string& mesh_dir);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Draws the snapshot into the renderer's framebuffer (left bound, so that a panel can be
+  /// drawn over it before read_back). `look` gives what to show (shadows, targets, trails, wind).
+  void draw(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look);
+  /// The framebuffer's pixels, top row first.
+  Image read_back() const;
+  /// Binds the framebuffer and sets the viewport to it (for drawing an overlay).
+  void bind_framebuffer() const;
+  /// Copies the framebuffer to the window's default framebuffer (width x height pixels).
+  void blit_to_window(int width, int height) const;
+  /// New framebuffer size, pixels.
+  void resize(int width, int height);
+
+  /// draw + read_back.
+  Image render(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look);
+  /// Snapshot of the world (with this renderer's trails) seen by the scene's camera.
+  Image render(const World& world, const CameraDesc& look);
+  const RenderOptions& options() const { return options_; }
+
+ private:
+  struct Gpu;
+  void make_framebuffer();
+
+  RenderOptions options_;
+  std::unique_ptr<Gpu> gpu_;
+  Trails trails_;
+};
+
+/// Folder holding the meshes: $DRONESIM_ASSETS/meshes, else the source tree's assets/meshes.
+std::string default_mesh_dir();
+
+}  // namespace dronesim
