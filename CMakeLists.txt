@@ -31,6 +31,7 @@ add_subdirectory(controllers)
 add_subdirectory(drones)
 add_subdirectory(engine)
 add_subdirectory(render)
+add_subdirectory(gui)
 add_subdirectory(app)
 add_subdirectory(bench)
 

@@ -1,5 +1,5 @@
 add_executable(dronesim main.cpp)
-target_link_libraries(dronesim PRIVATE dronesim_engine dronesim_render)
+target_link_libraries(dronesim PRIVATE dronesim_engine dronesim_render dronesim_interaction)
 if(TARGET CLI11::CLI11)
   target_link_libraries(dronesim PRIVATE CLI11::CLI11)
 endif()

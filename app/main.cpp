@@ -12,6 +12,7 @@
 
 #include "drones/input_error.hpp"
 #include "engine/analyze.hpp"
+#include "gui/interaction.hpp"
 #include "render/capture.hpp"
 #include "engine/runner.hpp"
 #include "engine/tuning.hpp"
@@ -37,7 +38,7 @@ struct FrameFlags {
 };
 
 int run_command(const std::string& scene_file, std::optional<double> duration, std::optional<long long> seed,
-                std::string out_dir, const FrameFlags& ff, int argc, char** argv) {
+                std::string out_dir, const FrameFlags& ff, const std::string& replay, int argc, char** argv) {
   if (duration && !(std::isfinite(*duration) && *duration > 0.0)) {
     flag_error(argc, argv, "--duration", "must be a positive number of seconds");
   }
@@ -55,6 +56,22 @@ int run_command(const std::string& scene_file, std::optional<double> duration, s
   if (seed) opt.seed = static_cast<std::uint64_t>(*seed);
   opt.out_dir = out_dir.empty() ? "out/" + scene.name : out_dir;
   opt.progress = isatty(STDERR_FILENO) != 0;
+  long end_tick = -1;
+  std::vector<dronesim::InputEvent> recorded;
+  if (!replay.empty()) {
+    recorded = dronesim::read_recording(replay, end_tick);
+    if (!duration) opt.end_tick = end_tick;
+  }
+  // Scripted input and replays go through the interaction layer, in the pixel space of the
+  // scene's camera at --size, with or without frames.
+  std::unique_ptr<dronesim::Interaction> interaction;
+  opt.on_start = [&](dronesim::Session& session) {
+    if (scene.inputs.empty() && recorded.empty()) return;
+    interaction = std::make_unique<dronesim::Interaction>(session, render.width, render.height);
+    interaction->add_script(scene.inputs);
+    interaction->add_script(recorded);
+    session.add_listener(interaction.get());
+  };
   std::unique_ptr<dronesim::FrameCapture> capture;
   if (!ff.frames_dir.empty() || !ff.video.empty()) {
     capture = std::make_unique<dronesim::FrameCapture>(scene, render, ff.frames_dir, ff.video, ff.fps);
@@ -147,6 +164,8 @@ int main(int argc, char** argv) {
   run->add_option("--fps", frame_flags.fps, "frames per second of simulated time (default 30)");
   run->add_option("--size", frame_flags.size, "frame size WxH (default 640x480)");
   run->add_option("--video", frame_flags.video, "write an MP4 video through ffmpeg");
+  std::string replay;
+  run->add_option("--replay", replay, "replay the input recorded by `dronesim gui --record FILE`");
 
   std::string analyze_input;
   std::vector<double> q_weights, r_weights;
@@ -174,7 +193,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return run_command(scene_file, duration, seed, out_dir, frame_flags, argc, argv);
+    if (*run) return run_command(scene_file, duration, seed, out_dir, frame_flags, replay, argc, argv);
     if (*tune) return tune_command(scene_file, tune_drone, tune_axis, as_json, argc, argv);
     if (*analyze) return analyze_command(analyze_input, q_weights, r_weights, as_json, argc, argv);
   } catch (const dronesim::InputError& e) {

@@ -5,6 +5,7 @@ add_library(dronesim_engine
   parallel.cpp
   telemetry.cpp
   session.cpp
+  tunable.cpp
   snapshot.cpp
   runner.cpp
   analyze.cpp

@@ -21,7 +21,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   so.seed = options.seed;
   so.out_dir = options.out_dir;
   Session session(scene, so);
-  for (TickListener* l : options.listeners) session.add_listener(l);
+  if (options.on_start) options.on_start(session);
   if (options.frames) session.add_frame_sink(options.frames, options.fps);
 
   const double duration = options.duration.value_or(scene.duration);

@@ -2,6 +2,7 @@
 // with a progress bar; the Session logs telemetry, takes frames and summarises each drone.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,7 +18,8 @@ struct RunOptions {
   bool progress = false;                ///< progress bar on stderr
   FrameSink* frames = nullptr;          ///< rendered frames, if any
   double fps = 30.0;                    ///< frame rate for `frames`, Hz
-  std::vector<TickListener*> listeners; ///< scripted input, replays
+  /// Called once the session exists, before the first tick: attach scripted input, replays, overlays.
+  std::function<void(Session&)> on_start;
   std::optional<long> end_tick;         ///< stop at this session tick instead (replays)
 };
 

@@ -8,6 +8,7 @@
 
 #include "controllers/lqr.hpp"
 #include "drones/input_error.hpp"
+#include "engine/tunable.hpp"
 
 #ifndef DRONESIM_SOURCE_ROOT
 #define DRONESIM_SOURCE_ROOT "."
@@ -55,6 +56,76 @@ Eigen::Quaterniond read_attitude(const YamlMap& d) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
                             Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
                             Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()));
+}
+
+/// A scripted input (click, key, set, select) from a scene's events list.
+InputEvent read_input_event(const YamlMap& e, const Scene& s, long tick) {
+  InputEvent in;
+  in.tick = tick;
+  const auto no_other = [&](std::initializer_list<const char*> keys, const char* kind) {
+    for (const char* k : keys) {
+      if (e.has(k)) e.fail(k, std::string("does not belong to a ") + kind + " event");
+    }
+  };
+  if (e.has("click")) {
+    no_other({"drone", "yaw"}, "click");
+    in.kind = InputEvent::Kind::click;
+    const Eigen::VectorXd px = e.vector("click", 2);
+    if ((px.array() < 0.0).any()) e.fail("click", "pixel coordinates must not be negative");
+    in.pixel = px;
+    in.shift = e.boolean("shift", false);
+  } else if (e.has("key")) {
+    no_other({"drone", "yaw", "shift"}, "key");
+    in.kind = InputEvent::Kind::key;
+    in.key = e.string("key");
+    const auto& keys = known_keys();
+    if (std::find(keys.begin(), keys.end(), in.key) == keys.end()) {
+      std::string list;
+      for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+      e.fail("key", "unknown key '" + in.key + "' (expected one of: " + list + ")");
+    }
+  } else if (e.has("select")) {
+    no_other({"drone", "yaw", "shift"}, "select");
+    in.kind = InputEvent::Kind::select;
+    const YAML::Node list = e.node()["select"];
+    if (!list.IsSequence() || list.size() == 0) e.fail("select", "expected a non-empty list of drone names");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string name = list[k].IsScalar() ? list[k].Scalar() : "";
+      if (s.drone_index(name) < 0) e.fail_at(list[k], e.field("select") + "[" + std::to_string(k) + "]", "no drone named '" + name + "'");
+      in.names.push_back(name);
+    }
+  } else {
+    no_other({"drone", "yaw", "shift"}, "set");
+    in.kind = InputEvent::Kind::set;
+    const YamlMap set = e.map("set", {"drone", "field", "value"});
+    in.field = set.string("field");
+    const FieldSpec* spec = find_field(in.field);
+    if (!spec) {
+      std::string list;
+      for (const FieldSpec& f : field_specs()) list += (list.empty() ? "" : ", ") + f.name;
+      set.fail("field", "unknown field '" + in.field + "' (expected one of: " + list + ")");
+    }
+    if (spec->scope == FieldSpec::Scope::world) {
+      if (set.has("drone")) set.fail("drone", "'" + in.field + "' is a world field");
+    } else {
+      in.drone = set.string("drone");
+      if (s.drone_index(in.drone) < 0) set.fail("drone", "no drone named '" + in.drone + "'");
+    }
+    const YAML::Node v = set.node()["value"];
+    if (!v) set.fail("value", "required field is missing");
+    if (spec->type == FieldSpec::Type::choice) {
+      in.value.text = set.string("value");
+    } else if (spec->type == FieldSpec::Type::toggle) {
+      in.value.numbers = {set.boolean("value") ? 1.0 : 0.0};
+    } else if (spec->size == 1) {
+      in.value.numbers = {set.number("value")};
+    } else {
+      const Eigen::VectorXd n = set.vector("value", spec->size);
+      in.value.numbers.assign(n.data(), n.data() + n.size());
+    }
+    if (const std::string why = check_value(*spec, in.value); !why.empty()) set.fail("value", why);
+  }
+  return in;
 }
 
 }  // namespace
@@ -140,29 +211,42 @@ Scene load_scene(const std::string& path) {
     const YAML::Node events = root["events"];
     if (!events.IsSequence()) top.fail("events", "expected a list of events");
     for (std::size_t i = 0; i < events.size(); ++i) {
-      const YamlMap e(events[i], path, "events[" + std::to_string(i) + "]", {"t", "drone", "push", "target", "yaw"});
-      EventDesc ev;
-      ev.t = e.non_negative("t");
-      ev.tick = std::lround(ev.t * s.world.physics_hz);
-      const std::string who = e.string("drone");
-      ev.drone = s.drone_index(who);
-      if (ev.drone < 0) e.fail("drone", "no drone named '" + who + "'");
-      if (e.has("push") == e.has("target")) e.fail(e.has("push") ? "target" : "push", "an event is either push or target");
-      if (e.has("push")) {
-        const YamlMap p = e.map("push", {"force", "duration"});
-        ev.kind = EventDesc::Kind::push;
-        ev.force = p.vec3("force");
-        ev.duration = p.positive("duration");
-        if (e.has("yaw")) e.fail("yaw", "yaw belongs to a target event");
-      } else {
-        ev.kind = EventDesc::Kind::target;
-        ev.target = e.vec3("target");
-        if (e.has("yaw")) ev.yaw = e.number("yaw");
+      const YamlMap e(events[i], path, "events[" + std::to_string(i) + "]",
+                      {"t", "drone", "push", "target", "yaw", "click", "shift", "key", "set", "select"});
+      const double t = e.non_negative("t");
+      const long tick = std::lround(t * s.world.physics_hz);
+      int kinds = 0;
+      for (const char* k : {"push", "target", "click", "key", "set", "select"}) kinds += e.has(k) ? 1 : 0;
+      if (kinds != 1) {
+        e.fail("t", "an event is exactly one of push, target, click, key, set or select");
       }
-      s.events.push_back(ev);
+      if (e.has("push") || e.has("target")) {
+        EventDesc ev;
+        ev.t = t;
+        ev.tick = tick;
+        const std::string who = e.string("drone");
+        ev.drone = s.drone_index(who);
+        if (ev.drone < 0) e.fail("drone", "no drone named '" + who + "'");
+        if (e.has("push")) {
+          const YamlMap p = e.map("push", {"force", "duration"});
+          ev.kind = EventDesc::Kind::push;
+          ev.force = p.vec3("force");
+          ev.duration = p.positive("duration");
+          if (e.has("yaw")) e.fail("yaw", "yaw belongs to a target event");
+        } else {
+          ev.kind = EventDesc::Kind::target;
+          ev.target = e.vec3("target");
+          if (e.has("yaw")) ev.yaw = e.number("yaw");
+        }
+        s.events.push_back(ev);
+      } else {
+        s.inputs.push_back(read_input_event(e, s, tick));
+      }
     }
     std::stable_sort(s.events.begin(), s.events.end(),
                      [](const EventDesc& a, const EventDesc& b) { return a.tick < b.tick; });
+    std::stable_sort(s.inputs.begin(), s.inputs.end(),
+                     [](const InputEvent& a, const InputEvent& b) { return a.tick < b.tick; });
   }
 
   if (top.has("camera")) {

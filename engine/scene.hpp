@@ -10,6 +10,7 @@
 
 #include "drones/model.hpp"
 #include "drones/quadrotor.hpp"
+#include "engine/input.hpp"
 
 namespace dronesim {
 
@@ -73,6 +74,7 @@ struct Scene {
   WorldDesc world;
   std::vector<DroneDesc> drones;
   std::vector<EventDesc> events;  ///< sorted by tick, stable
+  std::vector<InputEvent> inputs; ///< scripted input (click, key, set, select), sorted by tick
   CameraDesc camera;
 
   int drone_index(const std::string& drone_name) const;  ///< -1 if absent

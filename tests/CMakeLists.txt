@@ -24,6 +24,7 @@ dronesim_test(test_lqr SOURCES test_lqr.cpp LIBS dronesim_controllers)
 dronesim_test(test_tuning SOURCES test_tuning.cpp LIBS dronesim_engine)
 dronesim_test(test_session SOURCES test_session.cpp LIBS dronesim_engine)
 dronesim_test(test_camera SOURCES test_camera.cpp LIBS dronesim_render)
+dronesim_test(test_interaction SOURCES test_interaction.cpp LIBS dronesim_interaction)
 
 # Rendering through EGL (llvmpipe on CI). The goldens are compared, never skipped.
 dronesim_test(test_render SOURCES test_render.cpp LIBS dronesim_render)

@@ -1,0 +1,246 @@
+// The interaction layer, headless: scripted clicks, waypoint queues, gain changes through the
+// same path as the panel, refusals, and record -> replay giving identical telemetry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "drones/input_error.hpp"
+#include "engine/runner.hpp"
+#include "gui/interaction.hpp"
+#include "support.hpp"
+
+using namespace dronesim;
+
+namespace {
+
+const char* kScene = R"(
+name: click_test
+duration: 6
+world: {physics_hz: 1000, wind: {velocity: [0.3, 0, 0]}}
+drones:
+  - {name: d0, model: seed_quad, position: [0, 0, 1.5]}
+  - {name: d1, model: crazyflie, position: [1.5, 0, 1.0]}
+camera: {mode: fixed, position: [-4, -5, 4], look_at: [0, 0, 1], fov_deg: 55}
+)";
+
+/// The world point under pixel (px, py) on the plane z = height, worked out here from the
+/// camera's matrices alone: unproject the pixel at the near and far clip planes, then intersect.
+Eigen::Vector3d point_under_pixel(const Camera& cam, double px, double py, double height) {
+  const Eigen::Matrix4d inv = (cam.projection() * cam.view()).inverse();
+  const double x = 2.0 * px / cam.width() - 1.0, y = 1.0 - 2.0 * py / cam.height();
+  const Eigen::Vector4d a = inv * Eigen::Vector4d(x, y, -1.0, 1.0), b = inv * Eigen::Vector4d(x, y, 1.0, 1.0);
+  const Eigen::Vector3d near = a.head<3>() / a.w(), far = b.head<3>() / b.w();
+  const double s = (height - near.z()) / (far.z() - near.z());
+  return near + s * (far - near);
+}
+
+Scene scene_with(const std::string& events) {
+  test::TempDir dir("interaction");
+  return load_scene(dir.write("s.yaml", std::string(kScene) + events));
+}
+
+struct Flight {
+  std::unique_ptr<Session> session;
+  std::unique_ptr<Interaction> input;
+};
+
+Flight start(const Scene& s, const SessionOptions& o = {}) {
+  Flight f;
+  f.session = std::make_unique<Session>(s, o);
+  f.input = std::make_unique<Interaction>(*f.session, 640, 480);
+  f.input->add_script(s.inputs);
+  f.session->add_listener(f.input.get());
+  return f;
+}
+
+}  // namespace
+
+TEST(ScriptedClick, SendsTheSelectedDroneToThePointUnderThePixel) {
+  // GIVEN a click at (263, 216) at t = 0.5 on the default 640x480 view
+  const Scene s = scene_with("events:\n  - {t: 0.5, click: [263, 216]}\n");
+  ASSERT_EQ(s.inputs.size(), 1u);
+  Flight f = start(s);
+  const Camera cam = Camera::from_scene(s.camera, take_snapshot(f.session->world()), s, 640, 480);
+  const Eigen::Vector3d expected = point_under_pixel(cam, 263, 216, 1.5);  // d0's target altitude
+  // WHEN it flies for 6 s
+  f.session->step_until(0.501);
+  // THEN the selected drone (the first) got that target at once, the other kept its own
+  EXPECT_LT((f.session->world().drone(0).setpoint.p_W - expected).norm(), 1e-9);
+  EXPECT_EQ(f.session->world().drone(1).setpoint.p_W, Eigen::Vector3d(1.5, 0, 1.0));
+  f.session->step_until(6.0);
+  EXPECT_LT((f.session->world().drone(0).quad->state().p_W - expected).norm(), 0.05);
+  EXPECT_GT((expected - Eigen::Vector3d(0, 0, 1.5)).norm(), 0.5);  // the test means something
+}
+
+TEST(ScriptedClick, SeveralSelectedDronesKeepTheirOffsets) {
+  const Scene s = scene_with("events:\n  - {t: 0.1, select: [d0, d1]}\n  - {t: 0.2, click: [300, 260]}\n");
+  Flight f = start(s);
+  f.session->step_until(0.25);
+  const Eigen::Vector3d t0 = f.session->world().drone(0).setpoint.p_W, t1 = f.session->world().drone(1).setpoint.p_W;
+  EXPECT_LT((t1 - t0 - Eigen::Vector3d(1.5, 0, -0.5)).norm(), 1e-9);
+  EXPECT_GT((t0 - Eigen::Vector3d(0, 0, 1.5)).norm(), 0.1);
+}
+
+TEST(ScriptedClick, ClickOnADroneSelectsIt) {
+  Scene s = scene_with("");
+  Flight f = start(s);
+  const Camera cam = f.input->camera();
+  const auto px = cam.project(Eigen::Vector3d(1.5, 0, 1.0));
+  ASSERT_TRUE(px);
+  InputEvent click;
+  click.pixel = *px;
+  EXPECT_EQ(f.input->handle(click), "");
+  EXPECT_EQ(f.input->selection(), std::vector<std::size_t>{1});
+  f.session->step();
+  EXPECT_EQ(f.session->world().drone(0).setpoint.p_W, Eigen::Vector3d(0, 0, 1.5));  // no target moved
+}
+
+TEST(ScriptedClick, ShiftClickQueueIsFlownInOrder) {
+  const Scene s = scene_with(
+      "events:\n  - {t: 0.2, click: [263, 216]}\n  - {t: 0.2, click: [262, 183], shift: true}\n"
+      "  - {t: 0.2, click: [323, 173], shift: true}\n");
+  Flight f = start(s);
+  f.session->step_until(0.21);
+  const DroneRuntime& d = f.session->world().drone(0);
+  ASSERT_EQ(d.waypoints.size(), 2u);
+  const std::vector<Eigen::Vector3d> plan = {d.setpoint.p_W, d.waypoints[0], d.waypoints[1]};
+  std::vector<Eigen::Vector3d> seen{plan[0]};
+  while (f.session->world().time() < 14.0) {
+    f.session->step();
+    if (d.setpoint.p_W != seen.back()) seen.push_back(d.setpoint.p_W);
+  }
+  ASSERT_EQ(seen.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(seen[k], plan[k]) << k;
+  EXPECT_LT((d.quad->state().p_W - plan[2]).norm(), 0.05);
+}
+
+TEST(ScriptedSet, GainChangeReachesTheController) {
+  const Scene s = scene_with("events:\n  - {t: 1.0, set: {drone: d0, field: gains.kp, value: [6.5, 6.5, 9]}}\n"
+                             "  - {t: 1.0, set: {drone: d1, field: type, value: lqr}}\n");
+  Flight f = start(s);
+  const Eigen::Vector3d before = f.session->world().drone(0).controller->config().position.kp;
+  f.session->step_until(0.999);
+  EXPECT_EQ(f.session->world().drone(0).controller->config().position.kp, before);
+  f.session->step_until(1.001);
+  EXPECT_EQ(f.session->world().drone(0).controller->config().position.kp, Eigen::Vector3d(6.5, 6.5, 9));
+  EXPECT_STREQ(ctrl::to_string(f.session->world().drone(1).controller->config().type), "lqr");
+  f.session->step_until(4.0);
+  EXPECT_FALSE(f.session->world().drone(1).crashed);
+}
+
+TEST(PanelSet, NanOrNegativeGainIsRefusedAndTheControllerKeepsItsOld) {
+  const Scene s = scene_with("");
+  Flight f = start(s);
+  const ctrl::ControllerConfig before = f.session->world().drone(0).controller->config();
+  InputEvent e;
+  e.kind = InputEvent::Kind::set;
+  e.drone = "d0";
+  e.field = "gains.kp";
+  e.value.numbers = {std::nan(""), 6, 8};
+  EXPECT_NE(f.input->handle(e).find("finite"), std::string::npos);
+  e.value.numbers = {6, -1, 8};
+  EXPECT_NE(f.input->handle(e).find("negative"), std::string::npos);
+  e.field = "gains.tilt_limit";
+  e.value.numbers = {3.0};
+  EXPECT_NE(f.input->handle(e).find("at most"), std::string::npos);
+  e.field = "lqr.r";
+  e.value.numbers = {1, 0, 1, 1};
+  EXPECT_NE(f.input->handle(e).find("positive"), std::string::npos);
+  EXPECT_FALSE(f.input->last_error().empty());
+  f.session->step_until(0.1);
+  EXPECT_EQ(f.session->world().drone(0).controller->config().position.kp, before.position.kp);
+  EXPECT_EQ(f.session->world().drone(0).controller->config().position.tilt_limit, before.position.tilt_limit);
+}
+
+TEST(ScriptedSet, BadScriptedValueIsABadScene) {
+  try {
+    scene_with("events:\n  - {t: 1.0, set: {drone: d0, field: gains.kd, value: [1, -2, 3]}}\n");
+    FAIL() << "accepted a negative gain";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("events[0].set.value: must not be negative"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(scene_with("events:\n  - {t: 1.0, key: escape}\n"), InputError);
+  EXPECT_THROW(scene_with("events:\n  - {t: 1.0, select: [nobody]}\n"), InputError);
+  EXPECT_THROW(scene_with("events:\n  - {t: 1.0, set: {drone: d0, field: gains.kq, value: 1}}\n"), InputError);
+}
+
+TEST(Recording, ReplayGivesIdenticalTelemetry) {
+  // GIVEN a session where a person clicks, queues, retunes, pushes, pauses and resets
+  const Scene s = scene_with("");
+  test::TempDir dir("replay");
+  const std::string rec = dir.str() + "/rec.jsonl";
+  SessionOptions o;
+  o.out_dir = dir.str() + "/live";
+  {
+    Flight f = start(s, o);
+    f.input->record_to(rec);
+    f.session->step_until(0.7);
+    InputEvent click;
+    click.pixel = Eigen::Vector2d(410.25, 290.5);
+    f.input->handle(click);
+    click.shift = true;
+    click.pixel = Eigen::Vector2d(300, 250);
+    f.input->handle(click);
+    InputEvent drag;  // the camera moves: later clicks carry the moved camera
+    drag.kind = InputEvent::Kind::drag;
+    drag.delta = Eigen::Vector2d(40, -10);
+    f.input->handle(drag);
+    f.session->step_until(1.3);
+    InputEvent set;
+    set.kind = InputEvent::Kind::set;
+    set.drone = "d1";
+    set.field = "gains.kd";
+    set.value.numbers = {0.1, 0.1, 0.15};
+    f.input->handle(set);
+    InputEvent key;
+    key.kind = InputEvent::Kind::key;
+    key.key = "p";
+    f.input->handle(key);
+    key.key = "space";
+    f.input->handle(key);
+    for (int k = 0; k < 5; ++k) f.session->step();  // paused: nothing moves
+    key.key = "period";
+    f.input->handle(key);
+    f.session->step();
+    key.key = "space";
+    f.input->handle(key);
+    f.session->step_until(2.0);
+    click.shift = false;
+    click.pixel = Eigen::Vector2d(200, 300);
+    f.input->handle(click);
+    f.session->step_until(3.0);
+    key.key = "r";
+    f.input->handle(key);
+    f.session->step_until(0.5);
+    f.input->close_recording();
+    f.session->finish();
+  }
+  // WHEN it is replayed headless
+  long end = 0;
+  const std::vector<InputEvent> events = read_recording(rec, end);
+  EXPECT_GE(events.size(), 9u);
+  std::unique_ptr<Interaction> replay;
+  RunOptions ro;
+  ro.out_dir = dir.str() + "/replay";
+  ro.end_tick = end;
+  ro.on_start = [&](Session& session) {
+    replay = std::make_unique<Interaction>(session, 640, 480);
+    replay->add_script(events);
+    session.add_listener(replay.get());
+  };
+  run_scene(s, ro);
+  // THEN the telemetry is the same, byte for byte
+  const std::string live = test::read_file(dir.str() + "/live/telemetry.csv");
+  EXPECT_GT(live.size(), 10000u);
+  EXPECT_EQ(live, test::read_file(dir.str() + "/replay/telemetry.csv"));
+}
+
+TEST(Recording, MalformedRecordingIsBadInput) {
+  test::TempDir dir("badrec");
+  long end = 0;
+  EXPECT_THROW(read_recording(dir.write("a.jsonl", "{\"tick\": 3}\n"), end), InputError);
+  EXPECT_THROW(read_recording(dir.write("b.jsonl", "{\"dronesim_recording\": 1}\n{\"tick\": 1, \"kind\": \"warp\"}\n"), end),
+               InputError);
+  EXPECT_THROW(read_recording(dir.write("c.jsonl", "{\"dronesim_recording\": 1}\n{\"tick\": 1, \"kind\": \"key\", \"key\": \"r\"}\n"), end),
+               InputError);  // no end line
+}
