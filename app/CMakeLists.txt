@@ -1,5 +1,6 @@
 add_executable(dronesim main.cpp)
-target_link_libraries(dronesim PRIVATE dronesim_engine dronesim_render dronesim_interaction)
+target_link_libraries(dronesim PRIVATE dronesim_engine dronesim_render dronesim_interaction dronesim_gui)
+target_compile_definitions(dronesim PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")
 if(TARGET CLI11::CLI11)
   target_link_libraries(dronesim PRIVATE CLI11::CLI11)
 endif()

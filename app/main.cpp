@@ -1,4 +1,4 @@
-// dronesim command line: run | analyze | tune (gui, bench as they land).
+// dronesim command line: run | gui | analyze | tune.
 // Exit status: 0 done; 2 bad input (one line "FILE:LINE:COL: FIELD: what is wrong"); 1 run-time failure.
 #include <unistd.h>
 
@@ -13,6 +13,8 @@
 #include "drones/input_error.hpp"
 #include "engine/analyze.hpp"
 #include "gui/interaction.hpp"
+#include "gui/overlay.hpp"
+#include "gui/window.hpp"
 #include "render/capture.hpp"
 #include "engine/runner.hpp"
 #include "engine/tuning.hpp"
@@ -35,7 +37,17 @@ struct FrameFlags {
   std::string video;
   double fps = 30.0;
   std::string size = "640x480";
+  bool gui_overlay = false;
 };
+
+/// "WxH" within [lo, hi] on both sides, else a flag error.
+void parse_size(const std::string& text, int& w, int& h, int lo, const char* flag, int argc, char** argv) {
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < lo || h < lo || w > 8192 || h > 8192) {
+    flag_error(argc, argv, flag, "expected WxH between " + std::to_string(lo) + "x" + std::to_string(lo) +
+                                     " and 8192x8192, e.g. 640x480");
+  }
+}
 
 int run_command(const std::string& scene_file, std::optional<double> duration, std::optional<long long> seed,
                 std::string out_dir, const FrameFlags& ff, const std::string& replay, int argc, char** argv) {
@@ -45,9 +57,9 @@ int run_command(const std::string& scene_file, std::optional<double> duration, s
   if (seed && *seed < 0) flag_error(argc, argv, "--seed", "must not be negative");
   if (!(std::isfinite(ff.fps) && ff.fps > 0.0)) flag_error(argc, argv, "--fps", "must be a positive number of frames per second");
   dronesim::RenderOptions render;
-  if (std::sscanf(ff.size.c_str(), "%dx%d", &render.width, &render.height) != 2 || render.width < 16 ||
-      render.height < 16 || render.width > 8192 || render.height > 8192) {
-    flag_error(argc, argv, "--size", "expected WxH between 16x16 and 8192x8192, e.g. 640x480");
+  parse_size(ff.size, render.width, render.height, 16, "--size", argc, argv);
+  if (ff.gui_overlay && ff.frames_dir.empty() && ff.video.empty()) {
+    flag_error(argc, argv, "--gui-overlay", "draws the panel into frames: give --frames DIR or --video FILE too");
   }
   if (!ff.video.empty() && !ff.video.ends_with(".mp4")) flag_error(argc, argv, "--video", "expected a file name ending in .mp4");
   const dronesim::Scene scene = dronesim::load_scene(scene_file);
@@ -65,19 +77,30 @@ int run_command(const std::string& scene_file, std::optional<double> duration, s
   // Scripted input and replays go through the interaction layer, in the pixel space of the
   // scene's camera at --size, with or without frames.
   std::unique_ptr<dronesim::Interaction> interaction;
-  opt.on_start = [&](dronesim::Session& session) {
-    if (scene.inputs.empty() && recorded.empty()) return;
-    interaction = std::make_unique<dronesim::Interaction>(session, render.width, render.height);
-    interaction->add_script(scene.inputs);
-    interaction->add_script(recorded);
-    session.add_listener(interaction.get());
-  };
   std::unique_ptr<dronesim::FrameCapture> capture;
+  std::unique_ptr<dronesim::PanelOverlay> overlay;
   if (!ff.frames_dir.empty() || !ff.video.empty()) {
     capture = std::make_unique<dronesim::FrameCapture>(scene, render, ff.frames_dir, ff.video, ff.fps);
     opt.frames = capture.get();
     opt.fps = ff.fps;
   }
+  opt.on_start = [&](dronesim::Session& session) {
+    if (scene.inputs.empty() && recorded.empty() && !ff.gui_overlay) return;
+    interaction = std::make_unique<dronesim::Interaction>(session, render.width, render.height);
+    interaction->add_script(scene.inputs);
+    interaction->add_script(recorded);
+    session.add_listener(interaction.get());
+    if (!capture) return;
+    // Frames show what the input did to the view and the selection.
+    capture->set_view([&](dronesim::Snapshot& snap) {
+      dronesim::mark_selection(snap, *interaction);
+      return interaction->camera();
+    });
+    if (ff.gui_overlay) {
+      overlay = std::make_unique<dronesim::PanelOverlay>(*interaction);
+      capture->set_overlay([&](int w, int h) { overlay->draw(w, h, 1.0 / ff.fps); });
+    }
+  };
   const dronesim::RunSummary s = dronesim::run_scene(scene, opt);
   int crashed = 0;
   for (const auto& d : s.drones) crashed += d.crashed ? 1 : 0;
@@ -166,6 +189,20 @@ int main(int argc, char** argv) {
   run->add_option("--video", frame_flags.video, "write an MP4 video through ffmpeg");
   std::string replay;
   run->add_option("--replay", replay, "replay the input recorded by `dronesim gui --record FILE`");
+  run->add_flag("--gui-overlay", frame_flags.gui_overlay, "draw the GUI panel into the frames");
+
+  std::string gui_scene, gui_size = "1280x800";
+  dronesim::GuiOptions gui_opt;
+  std::optional<long long> gui_seed;
+  CLI::App* gui = app.add_subcommand("gui", "open the interactive window (default scene: scenes/click_demo.yaml)");
+  gui->add_option("scene", gui_scene, "scene file (YAML)");
+  gui->add_option("--size", gui_size, "window size WxH (default 1280x800)");
+  gui->add_option("--max-frames", gui_opt.max_frames, "draw this many frames, then exit 0");
+  gui->add_option("--screenshot", gui_opt.screenshot, "save the window as PNG after the last frame (with --max-frames)");
+  gui->add_option("--record", gui_opt.record, "write the input events with their ticks (for run --replay)");
+  gui->add_option("--out", gui_opt.out_dir, "also write telemetry.csv and summary.json here");
+  gui->add_option("--seed", gui_seed, "random seed (default: the scene's)");
+  gui->add_option("--speed", gui_opt.speed, "real-time factor to start with, 0.1 to 10 (default 1)");
 
   std::string analyze_input;
   std::vector<double> q_weights, r_weights;
@@ -193,6 +230,17 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*gui) {
+      if (gui_scene.empty()) gui_scene = std::string(DRONESIM_SOURCE_ROOT) + "/scenes/click_demo.yaml";
+      parse_size(gui_size, gui_opt.width, gui_opt.height, 480, "--size", argc, argv);
+      if (gui_opt.max_frames == 0 || gui_opt.max_frames < -1) flag_error(argc, argv, "--max-frames", "must be a positive number of frames");
+      if (!gui_opt.screenshot.empty() && gui_opt.max_frames < 0) flag_error(argc, argv, "--screenshot", "needs --max-frames N");
+      if (!(gui_opt.speed >= 0.1 && gui_opt.speed <= 10.0)) flag_error(argc, argv, "--speed", "must be between 0.1 and 10");
+      if (gui_seed && *gui_seed < 0) flag_error(argc, argv, "--seed", "must not be negative");
+      if (gui_seed) gui_opt.seed = static_cast<std::uint64_t>(*gui_seed);
+      const dronesim::Scene scene = dronesim::load_scene(gui_scene);
+      return dronesim::run_window(scene, gui_opt);
+    }
     if (*run) return run_command(scene_file, duration, seed, out_dir, frame_flags, replay, argc, argv);
     if (*tune) return tune_command(scene_file, tune_drone, tune_axis, as_json, argc, argv);
     if (*analyze) return analyze_command(analyze_input, q_weights, r_weights, as_json, argc, argv);

@@ -1,6 +1,6 @@
 # Rendering: OpenGL on a world snapshot, the camera, EGL context, images, frame/video capture.
 # Kept apart from the engine so that `dronesim run` without frames needs no GL at run time.
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET GLOBAL epoxy)
 find_package(assimp REQUIRED)
 find_package(PNG REQUIRED)
 add_library(dronesim_render

@@ -49,7 +49,16 @@ FrameCapture::~FrameCapture() {
 }
 
 void FrameCapture::frame(const Session& session, long index) {
-  const Image img = renderer_.render(session.world(), scene_->camera);
+  Snapshot snap = take_snapshot(session.world());
+  trails_.record(snap, scene_->camera.trail_seconds);
+  const int w = renderer_.options().width, h = renderer_.options().height;
+  const Camera camera = view_ ? view_(snap) : Camera::from_scene(scene_->camera, snap, *scene_, w, h);
+  renderer_.draw(snap, camera, scene_->camera);
+  if (overlay_) {
+    renderer_.bind_framebuffer();
+    overlay_(w, h);
+  }
+  const Image img = renderer_.read_back();
   if (!frames_dir_.empty()) {
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%06ld.png", index);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -23,6 +24,11 @@ class FrameCapture final : public FrameSink {
   void finish() override;
   const HeadlessGl& gl() const { return gl_; }
 
+  /// The camera for a frame (default: the scene's) and what marks the snapshot (e.g. selection).
+  void set_view(std::function<Camera(Snapshot&)> view) { view_ = std::move(view); }
+  /// Drawn into the frame after the scene, before read-back (e.g. the GUI panel), at w x h.
+  void set_overlay(std::function<void(int w, int h)> overlay) { overlay_ = std::move(overlay); }
+
  private:
   const Scene* scene_;
   HeadlessGl gl_;
@@ -31,6 +37,9 @@ class FrameCapture final : public FrameSink {
   std::string video_path_;
   std::string video_tmp_;
   std::FILE* ffmpeg_ = nullptr;
+  Trails trails_;
+  std::function<Camera(Snapshot&)> view_;
+  std::function<void(int, int)> overlay_;
 };
 
 /// The full path of `program` on PATH, or "" when it is not there.

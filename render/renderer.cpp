@@ -21,7 +21,6 @@ namespace {
 using Mat4 = Eigen::Matrix4f;
 using Vec3 = Eigen::Vector3f;
 
-constexpr int kShadowSize = 2048;
 
 // Instanced: per instance a model matrix (locations 2-5), a colour and an emissive factor.
 const char* kMeshVS = R"(#version 330 core
@@ -99,7 +98,7 @@ void main() {
   vec4 far = u_inv_view_proj * vec4(p, 1.0, 1.0);
   vec4 near = u_inv_view_proj * vec4(p, -1.0, 1.0);
   v_dir = far.xyz / far.w - near.xyz / near.w;
-  gl_Position = vec4(p, 0.999999, 1.0);
+  gl_Position = vec4(p, 1.0, 1.0);  // at the far plane: drawn last, only where nothing else is
 })";
 const char* kSkyFS = R"(#version 330 core
 in vec3 v_dir; out vec4 frag;
@@ -249,7 +248,7 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
 
   glGenTextures(1, &g.shadow_tex);
   glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowSize, kShadowSize, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, options_.shadow_size, options_.shadow_size, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -455,7 +454,7 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   // Shadow pass: markers cast no shadow.
   if (look.shadows) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
-    glViewport(0, 0, kShadowSize, kShadowSize);
+    glViewport(0, 0, options_.shadow_size, options_.shadow_size);
     glClear(GL_DEPTH_BUFFER_BIT);
     glUseProgram(g.depth_prog);
     glUniformMatrix4fv(g.depth_light_vp, 1, GL_FALSE, light_vp.data());
@@ -467,14 +466,6 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   glViewport(0, 0, options_.width, options_.height);
   glClearColor(0.8f, 0.86f, 0.92f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-  glUseProgram(g.sky_prog);
-  const Mat4 inv = view_proj.inverse();
-  glUniformMatrix4fv(g.sky_inv_view_proj, 1, GL_FALSE, inv.data());
-  glDepthMask(GL_FALSE);
-  glBindVertexArray(g.empty_vao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glDepthMask(GL_TRUE);
 
   glUseProgram(g.mesh_prog);
   glUniformMatrix4fv(g.mesh_view_proj, 1, GL_FALSE, view_proj.data());
@@ -493,6 +484,17 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   }
   glUniform1i(g.mesh_ground, 0);
   for (int k = 0; k < kGroups; ++k) draw_group(k);
+
+  // The sky last, behind everything: its fragments run only where the depth buffer is empty.
+  glUseProgram(g.sky_prog);
+  const Mat4 inv = view_proj.inverse();
+  glUniformMatrix4fv(g.sky_inv_view_proj, 1, GL_FALSE, inv.data());
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glBindVertexArray(g.empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
 
   // Trails, waypoint paths and the wind arrow.
   glUseProgram(g.line_prog);

@@ -1,0 +1,471 @@
+#include "gui/panel.hpp"
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "controllers/analysis.hpp"
+#include "controllers/lqr.hpp"
+#include "engine/tunable.hpp"
+
+namespace dronesim {
+namespace {
+
+constexpr double kPlotSeconds = 10.0;
+const ImVec4 kRed(1.0f, 0.35f, 0.3f, 1.0f);
+const ImU32 kAxisColours[3] = {IM_COL32(230, 80, 70, 255), IM_COL32(90, 190, 90, 255), IM_COL32(90, 140, 240, 255)};
+
+std::string format_value(const FieldValue& v) {
+  if (!v.text.empty()) return v.text;
+  std::string out;
+  for (double x : v.numbers) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", x);
+    out += (out.empty() ? "" : ", ") + std::string(buf);
+  }
+  return out;
+}
+
+/// Numbers separated by commas or spaces; "" and the reason when a token is not a number.
+std::string parse_numbers(const std::string& text, std::vector<double>& out) {
+  std::string s = text;
+  std::replace(s.begin(), s.end(), ',', ' ');
+  std::istringstream in(s);
+  std::string token;
+  while (in >> token) {
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (end == token.c_str() || *end != '\0') return "'" + token + "' is not a number";
+    out.push_back(v);
+  }
+  return {};
+}
+
+FieldValue numbers(std::initializer_list<double> v) { return {std::vector<double>(v), {}}; }
+
+FieldValue vec(const Eigen::VectorXd& v) { return {std::vector<double>(v.data(), v.data() + v.size()), {}}; }
+
+/// A line plot of several series sharing one time axis, with an optional shaded band.
+void plot(const char* label, const std::deque<float>& t, std::initializer_list<std::pair<const std::deque<float>*, ImU32>> series,
+          float height, float band_lo = NAN, float band_hi = NAN) {
+  ImGui::TextUnformatted(label);
+  const ImVec2 size(ImGui::GetContentRegionAvail().x, height);
+  const ImVec2 p0 = ImGui::GetCursorScreenPos();
+  const ImVec2 p1(p0.x + size.x, p0.y + size.y);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddRectFilled(p0, p1, IM_COL32(25, 28, 34, 255));
+  ImGui::Dummy(size);
+  if (t.size() < 2) return;
+  float lo = 1e30f, hi = -1e30f;
+  for (const auto& [s, c] : series) {
+    for (float v : *s) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (std::isfinite(band_lo)) lo = std::min(lo, band_lo), hi = std::max(hi, band_hi);
+  if (hi - lo < 1e-6f) lo -= 0.5f, hi += 0.5f;
+  const float pad = 0.08f * (hi - lo);
+  lo -= pad;
+  hi += pad;
+  const float t1 = t.back(), t0 = t1 - static_cast<float>(kPlotSeconds);
+  const auto X = [&](float tt) { return p0.x + (tt - t0) / (t1 - t0) * size.x; };
+  const auto Y = [&](float v) { return p1.y - (v - lo) / (hi - lo) * size.y; };
+  if (std::isfinite(band_lo)) {
+    // Outside [band_lo, band_hi] is where the rotors cannot go: shaded.
+    dl->AddRectFilled(ImVec2(p0.x, Y(hi)), ImVec2(p1.x, Y(band_hi)), IM_COL32(160, 60, 60, 70));
+    dl->AddRectFilled(ImVec2(p0.x, Y(band_lo)), ImVec2(p1.x, Y(lo)), IM_COL32(160, 60, 60, 70));
+  }
+  for (const auto& [s, c] : series) {
+    std::vector<ImVec2> pts;
+    pts.reserve(s->size());
+    for (std::size_t k = 0; k < s->size(); ++k) pts.emplace_back(X(t[k]), Y((*s)[k]));
+    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, 0, 1.5f);
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", static_cast<double>(hi - pad));
+  dl->AddText(ImVec2(p0.x + 3, p0.y + 1), IM_COL32(180, 180, 180, 255), buf);
+  std::snprintf(buf, sizeof buf, "%.3g", static_cast<double>(lo + pad));
+  dl->AddText(ImVec2(p0.x + 3, p1.y - 14), IM_COL32(180, 180, 180, 255), buf);
+}
+
+/// The numbers that decide the poles, to know when to recompute them.
+std::vector<double> poles_key(const ctrl::ControllerConfig& c) {
+  std::vector<double> key{static_cast<double>(c.type), static_cast<double>(c.attitude)};
+  for (const FieldSpec& f : field_specs()) {
+    if (f.scope != FieldSpec::Scope::controller || f.type == FieldSpec::Type::choice) continue;
+    const FieldValue v = controller_field(c, f.name);
+    key.insert(key.end(), v.numbers.begin(), v.numbers.end());
+  }
+  return key;
+}
+
+}  // namespace
+
+std::vector<std::complex<double>> closed_loop_poles(const ctrl::ControllerConfig& c, const ctrl::VehicleParams& vehicle) {
+  Eigen::MatrixXd A;
+  if (c.type == ctrl::ControllerType::cascaded) {
+    A = ctrl::cascaded_closed_loop(c, vehicle);
+  } else {
+    const ctrl::LqrDesign d = ctrl::design_hover_lqr(vehicle, c.lqr);
+    if (c.type == ctrl::ControllerType::open_loop) A = d.plant.A;
+    else if (d.care.ok) A = d.A - d.B * d.K;
+    else return {};
+  }
+  return ctrl::analyse_eigenvalues(A).eigenvalues;
+}
+
+Panel::Panel(Interaction& input) : in_(&input) {}
+
+std::size_t Panel::focus() const {
+  const std::vector<std::size_t> sel = in_->selection();
+  return sel.empty() ? 0 : sel.front();
+}
+
+void Panel::sample() {
+  const World& w = in_->session().world();
+  if (w.size() == 0) return;
+  const std::size_t f = focus();
+  if (f != hist_drone_ || w.time() < hist_last_t_) {
+    hist_ = History{};
+    hist_drone_ = f;
+  }
+  if (w.time() == hist_last_t_) return;
+  hist_last_t_ = w.time();
+  const DroneRuntime& d = w.drone(f);
+  const ctrl::State s = d.quad->state();
+  const auto push = [](std::deque<float>& q, double v) { q.push_back(static_cast<float>(v)); };
+  push(hist_.t, w.time());
+  push(hist_.x, s.p_W.x());
+  push(hist_.y, s.p_W.y());
+  push(hist_.z, s.p_W.z());
+  push(hist_.xr, d.setpoint.p_W.x());
+  push(hist_.yr, d.setpoint.p_W.y());
+  push(hist_.zr, d.setpoint.p_W.z());
+  push(hist_.tilt, std::acos(std::clamp(s.q_WB.toRotationMatrix()(2, 2), -1.0, 1.0)) * 180.0 / M_PI);
+  push(hist_.att_err, d.controller->diagnostics().attitude_error(s.q_WB) * 180.0 / M_PI);
+  push(hist_.thrust, d.last_wrench.thrust);
+  for (int r = 0; r < 4; ++r) push(hist_.w[r], d.quad->rotor_speeds()[r]);
+  while (!hist_.t.empty() && hist_.t.front() < w.time() - kPlotSeconds) {
+    for (std::deque<float>* q : {&hist_.t, &hist_.x, &hist_.y, &hist_.z, &hist_.xr, &hist_.yr, &hist_.zr, &hist_.tilt,
+                                 &hist_.att_err, &hist_.thrust, &hist_.w[0], &hist_.w[1], &hist_.w[2], &hist_.w[3]}) {
+      q->pop_front();
+    }
+  }
+}
+
+void Panel::set(const std::string& name, const FieldValue& value) {
+  const FieldSpec* spec = find_field(name);
+  std::string why;
+  if (spec && spec->scope == FieldSpec::Scope::world) {
+    InputEvent e;
+    e.kind = InputEvent::Kind::set;
+    e.field = name;
+    e.value = value;
+    why = in_->handle(e);
+  } else {
+    const World& w = in_->session().world();
+    for (std::size_t i : in_->selection()) {
+      InputEvent e;
+      e.kind = InputEvent::Kind::set;
+      e.drone = w.drone(i).desc->name;
+      e.field = name;
+      e.value = value;
+      const std::string r = in_->handle(e);
+      if (why.empty()) why = r;
+    }
+  }
+  errors_[name] = why;
+}
+
+void Panel::key(const char* name) {
+  InputEvent e;
+  e.kind = InputEvent::Kind::key;
+  e.key = name;
+  in_->handle(e);
+}
+
+void Panel::field(const char* label, const std::string& name, const FieldValue& current, float lo, float hi, bool log) {
+  ImGui::PushID(name.c_str());
+  ImGui::TextUnformatted(label);
+  const int n = static_cast<int>(current.numbers.size());
+  std::vector<float> v(current.numbers.begin(), current.numbers.end());
+  bool changed = false;
+  const ImGuiSliderFlags flags = log ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None;
+  for (int start = 0; start < n; start += 4) {
+    // Rows of up to four sliders (LQR's 12 weights: three rows).
+    const int count = std::min(4, n - start);
+    ImGui::PushID(start);
+    ImGui::SetNextItemWidth(-1);
+    if (count == 1) changed |= ImGui::SliderFloat("##s", &v[start], lo, hi, "%.4g", flags);
+    else if (count == 2) changed |= ImGui::SliderFloat2("##s", &v[start], lo, hi, "%.4g", flags);
+    else if (count == 3) changed |= ImGui::SliderFloat3("##s", &v[start], lo, hi, "%.4g", flags);
+    else changed |= ImGui::SliderFloat4("##s", &v[start], lo, hi, "%.4g", flags);
+    ImGui::PopID();
+  }
+  if (changed) set(name, FieldValue{std::vector<double>(v.begin(), v.end()), {}});
+  // The typed value: refreshed from the live value unless being typed into or refused.
+  std::string& buf = typed_[name];
+  if (active_ != name && errors_[name].empty()) buf = format_value(current);
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::InputText("##typed", &buf, ImGuiInputTextFlags_EnterReturnsTrue)) {
+    std::vector<double> parsed;
+    const std::string why = parse_numbers(buf, parsed);
+    if (!why.empty()) errors_[name] = why;
+    else set(name, FieldValue{parsed, {}});
+  }
+  if (ImGui::IsItemActive()) active_ = name;
+  else if (active_ == name) active_.clear();
+  if (!errors_[name].empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    ImGui::TextWrapped("refused: %s", errors_[name].c_str());
+    ImGui::PopStyleColor();
+  }
+  ImGui::PopID();
+}
+
+void Panel::drones_section() {
+  const World& w = in_->session().world();
+  const std::vector<char>& sel = in_->selected();
+  const float list_height = std::min(150.0f, 22.0f * static_cast<float>(w.size()) + 8.0f);
+  ImGui::BeginChild("drones", ImVec2(0, list_height), true);
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const DroneRuntime& d = w.drone(i);
+    ImGui::PushID(static_cast<int>(i));
+    const Eigen::Vector3f c = d.desc->color.cast<float>();
+    ImGui::ColorButton("##c", ImVec4(c.x(), c.y(), c.z(), 1.0f), ImGuiColorEditFlags_NoTooltip, ImVec2(14, 14));
+    ImGui::SameLine();
+    char text[160];
+    std::snprintf(text, sizeof text, "%s  (%s, %s)%s", d.desc->name.c_str(), d.desc->model->name.c_str(),
+                  ctrl::to_string(d.controller->config().type), d.crashed ? "  CRASHED" : "");
+    if (d.crashed) ImGui::PushStyleColor(ImGuiCol_Text, kRed);
+    if (ImGui::Selectable(text, sel[i] != 0)) {
+      // Click: only this one; Ctrl+click: add or remove it.
+      InputEvent e;
+      e.kind = InputEvent::Kind::select;
+      const bool add = ImGui::GetIO().KeyCtrl;
+      for (std::size_t k = 0; k < w.size(); ++k) {
+        const bool on = add ? (k == i ? !sel[k] : sel[k] != 0) : k == i;
+        if (on) e.names.push_back(w.drone(k).desc->name);
+      }
+      in_->handle(e);
+    }
+    if (d.crashed) {
+      ImGui::PopStyleColor();
+      if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s at t = %.2f s", d.crash_reason.c_str(), d.crash_time);
+    }
+    ImGui::PopID();
+  }
+  ImGui::EndChild();
+  if (ImGui::Button("All")) key("a");
+  ImGui::SameLine();
+  if (ImGui::Button("Next (Tab)")) key("tab");
+  ImGui::SameLine();
+  ImGui::TextDisabled("Ctrl+click: several");
+}
+
+void Panel::target_section(std::size_t f) {
+  const DroneRuntime& d = in_->session().world().drone(f);
+  const Eigen::Vector3d t = d.setpoint.p_W;
+  field("target x, y, z (m)", "target", vec(t), -10.0f, 10.0f);
+  field("yaw (rad)", "yaw", numbers({d.setpoint.yaw}), static_cast<float>(-M_PI), static_cast<float>(M_PI));
+  bool ground = in_->ground_picking();
+  if (ImGui::Checkbox("click picks the ground (G)", &ground)) key("g");
+  if (!d.waypoints.empty()) ImGui::Text("%zu waypoint(s) queued (shift-click adds)", d.waypoints.size());
+}
+
+void Panel::controller_section(std::size_t f) {
+  const ctrl::ControllerConfig& c = in_->config(f);
+  const ctrl::ControllerConfig& m = in_->session().world().drone(f).desc->model->controller;
+  const auto combo = [&](const char* label, const std::string& name, const FieldValue& cur) {
+    const FieldSpec* spec = find_field(name);
+    if (ImGui::BeginCombo(label, cur.text.c_str())) {
+      for (const std::string& choice : spec->choices) {
+        if (ImGui::Selectable(choice.c_str(), choice == cur.text)) set(name, FieldValue{{}, choice});
+      }
+      ImGui::EndCombo();
+    }
+    if (!errors_[name].empty()) ImGui::TextColored(kRed, "refused: %s", errors_[name].c_str());
+  };
+  combo("controller", "type", controller_field(c, "type"));
+  combo("attitude law", "attitude", controller_field(c, "attitude"));
+  // Sliders span four times the model's defaults; typed values may go up to the hard limits.
+  const auto span = [](const Eigen::Vector3d& v) { return static_cast<float>(std::max(1e-3, 4.0 * v.maxCoeff())); };
+  if (ImGui::TreeNodeEx("position PID (per axis x, y, z)", ImGuiTreeNodeFlags_DefaultOpen)) {
+    field("kp (N/m)", "gains.kp", controller_field(c, "gains.kp"), 0.0f, span(m.position.kp));
+    field("ki (N/(m s))", "gains.ki", controller_field(c, "gains.ki"), 0.0f, span(m.position.ki));
+    field("kd (N/(m/s))", "gains.kd", controller_field(c, "gains.kd"), 0.0f, span(m.position.kd));
+    field("i_limit (N)", "gains.i_limit", controller_field(c, "gains.i_limit"), 0.0f,
+          static_cast<float>(std::max(1e-3, 4.0 * m.position.i_limit)));
+    field("tilt_limit (rad)", "gains.tilt_limit", controller_field(c, "gains.tilt_limit"), 0.05f, static_cast<float>(M_PI / 2));
+    bool aw = c.position.anti_windup;
+    if (ImGui::Checkbox("anti-windup", &aw)) set("gains.anti_windup", numbers({aw ? 1.0 : 0.0}));
+    ImGui::TreePop();
+  }
+  if (ImGui::TreeNodeEx("attitude (roll, pitch, yaw)", ImGuiTreeNodeFlags_DefaultOpen)) {
+    field("k_R (N m/rad)", "gains.k_R", controller_field(c, "gains.k_R"), 0.0f, span(m.attitude_gains.k_R));
+    field("k_w (N m/(rad/s))", "gains.k_w", controller_field(c, "gains.k_w"), 0.0f, span(m.attitude_gains.k_w));
+    ImGui::TreePop();
+  }
+  if (ImGui::TreeNodeEx("LQR weights (CARE solved again on change)", c.type == ctrl::ControllerType::lqr ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
+    field("Q: p, v, rotation, w (x, y, z each)", "lqr.q", controller_field(c, "lqr.q"), 1e-3f, 1e4f, true);
+    field("R: thrust, tau x, y, z", "lqr.r", controller_field(c, "lqr.r"), 1e-3f, 1e4f, true);
+    ImGui::TreePop();
+  }
+}
+
+void Panel::world_section(LoopState& loop) {
+  const WindDesc& wind = in_->session().world().wind_desc();
+  field("wind velocity (m/s)", "wind.velocity", vec(wind.velocity), -10.0f, 10.0f);
+  field("turbulence (m/s)", "wind.turbulence", numbers({wind.turbulence}), 0.0f, 3.0f);
+  ImGui::TextUnformatted("push the selected drones (P)");
+  float dir[3] = {static_cast<float>(in_->push_delta_v.x()), static_cast<float>(in_->push_delta_v.y()),
+                  static_cast<float>(in_->push_delta_v.z())};
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::SliderFloat3("##push", dir, -5.0f, 5.0f, "%.2f m/s")) in_->push_delta_v = Eigen::Vector3f(dir[0], dir[1], dir[2]).cast<double>();
+  if (ImGui::Button("Push")) key("p");
+  ImGui::SameLine();
+  if (ImGui::Button(in_->session().paused() ? "Resume (Space)" : "Pause (Space)")) key("space");
+  ImGui::SameLine();
+  if (ImGui::Button("Step (.)")) key("period");
+  ImGui::SameLine();
+  if (ImGui::Button("Reset (R)")) key("r");
+  float speed = static_cast<float>(loop.speed);
+  ImGui::SetNextItemWidth(200);
+  if (ImGui::SliderFloat("speed (x real time)", &speed, 0.1f, 10.0f, "%.2g", ImGuiSliderFlags_Logarithmic)) loop.speed = speed;
+  ImGui::Checkbox("as fast as possible", &loop.as_fast_as_possible);
+}
+
+void Panel::plots_section(std::size_t) {
+  const History& h = hist_;
+  // Per axis: the position (solid) over its reference (faint).
+  plot("x and its reference, m", h.t, {{&h.xr, IM_COL32(230, 80, 70, 110)}, {&h.x, kAxisColours[0]}}, 42.0f);
+  plot("y and its reference, m", h.t, {{&h.yr, IM_COL32(90, 190, 90, 110)}, {&h.y, kAxisColours[1]}}, 42.0f);
+  plot("z and its reference, m", h.t, {{&h.zr, IM_COL32(90, 140, 240, 110)}, {&h.z, kAxisColours[2]}}, 42.0f);
+  plot("tilt (orange) and attitude error (white), deg", h.t, {{&h.tilt, IM_COL32(240, 160, 60, 255)}, {&h.att_err, IM_COL32(230, 230, 230, 255)}},
+       60.0f);
+  plot("thrust, N", h.t, {{&h.thrust, IM_COL32(200, 120, 240, 255)}}, 50.0f);
+  const QuadrotorModel& m = in_->session().world().drone(hist_drone_ == static_cast<std::size_t>(-1) ? 0 : hist_drone_).quad->model();
+  plot("rotor speeds w1..w4, rad/s (shaded: beyond w_min, w_max)", h.t,
+       {{&h.w[0], kAxisColours[0]}, {&h.w[1], kAxisColours[1]}, {&h.w[2], kAxisColours[2]}, {&h.w[3], IM_COL32(230, 200, 60, 255)}},
+       70.0f, static_cast<float>(m.w_min), static_cast<float>(m.w_max));
+}
+
+void Panel::metrics_section(std::size_t f, const LoopState& loop) {
+  const Session& s = in_->session();
+  const DroneRuntime& d = s.world().drone(f);
+  const Trace& tr = s.trace(f);
+  std::size_t from = 0;
+  while (from < tr.t.size() && tr.t[from] < d.target_changed_at - 1e-9) ++from;
+  const std::vector<double> t(tr.t.begin() + static_cast<long>(from), tr.t.end());
+  const std::vector<Eigen::Vector3d> p(tr.p.begin() + static_cast<long>(from), tr.p.end());
+  const ctrl::StepMetrics m = ctrl::step_metrics_3d(t, p, d.position_at_change, d.setpoint.p_W);
+  const auto show = [](const char* name, double v, const char* unit) {
+    if (std::isfinite(v)) ImGui::Text("%-14s %8.3f %s", name, v, unit);
+    else ImGui::Text("%-14s %8s", name, "-");
+  };
+  ImGui::Text("step of t = %.2f s (%.2f m)", d.target_changed_at, (d.setpoint.p_W - d.position_at_change).norm());
+  show("overshoot", m.overshoot_pct, "%");
+  show("rise", m.rise_time_s, "s");
+  show("settling (2%)", m.settling_time_s, "s");
+  show("steady error", m.steady_state_error, "m");
+  ImGui::Text("t = %.2f s   %.0f fps   %.2fx real time%s", s.world().time(), loop.fps, loop.rtf, s.paused() ? "   PAUSED" : "");
+  for (const std::string& msg : s.messages()) ImGui::TextColored(kRed, "%s", msg.c_str());
+}
+
+void Panel::poles_section(std::size_t f) {
+  const ctrl::ControllerConfig& c = in_->config(f);
+  const std::vector<double> key = poles_key(c);
+  if (key != poles_key_) {
+    poles_key_ = key;
+    const World& w = in_->session().world();
+    poles_ = closed_loop_poles(c, w.drone(f).desc->model->vehicle(w.scene().world.gravity));
+  }
+  const ImVec2 size(ImGui::GetContentRegionAvail().x, 170.0f);
+  const ImVec2 p0 = ImGui::GetCursorScreenPos(), p1(p0.x + size.x, p0.y + size.y);
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddRectFilled(p0, p1, IM_COL32(25, 28, 34, 255));
+  ImGui::Dummy(size);
+  double reach = 1.0, slowest = -1e300;
+  for (const auto& l : poles_) {
+    reach = std::max({reach, std::abs(l.real()), std::abs(l.imag())});
+    slowest = std::max(slowest, l.real());
+  }
+  // Axes scaled so the widest eigenvalue fits; the origin two thirds to the right.
+  const float ox = p0.x + 0.75f * size.x, oy = p0.y + 0.5f * size.y;
+  const float scale = static_cast<float>(0.45 * size.y / reach);
+  const float scale_x = std::min(scale, static_cast<float>(0.72 * size.x / reach));
+  dl->AddLine(ImVec2(p0.x, oy), ImVec2(p1.x, oy), IM_COL32(90, 90, 90, 255));
+  dl->AddLine(ImVec2(ox, p0.y), ImVec2(ox, p1.y), IM_COL32(90, 90, 90, 255));
+  for (const auto& l : poles_) {
+    const ImVec2 at(ox + scale_x * static_cast<float>(l.real()), oy - scale * static_cast<float>(l.imag()));
+    const bool unstable = l.real() > -1e-9;
+    const ImU32 col = unstable ? IM_COL32(255, 60, 50, 255) : IM_COL32(120, 220, 255, 255);
+    dl->AddLine(ImVec2(at.x - 4, at.y - 4), ImVec2(at.x + 4, at.y + 4), col, 2.0f);
+    dl->AddLine(ImVec2(at.x - 4, at.y + 4), ImVec2(at.x + 4, at.y - 4), col, 2.0f);
+  }
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "Re from %.3g 1/s", -0.75 * size.x / scale_x);
+  dl->AddText(ImVec2(p0.x + 4, p1.y - 16), IM_COL32(170, 170, 170, 255), buf);
+  if (poles_.empty()) {
+    ImGui::TextColored(kRed, "no stabilising LQR design for these weights");
+  } else if (slowest > -1e-9) {
+    ImGui::TextColored(kRed, "unstable or marginal: largest real part %.3g 1/s", slowest);
+  } else {
+    ImGui::Text("%zu poles, dominant time constant %.3g s", poles_.size(), -1.0 / slowest);
+  }
+  ImGui::TextDisabled("linearised at hover, loops taken continuous");
+}
+
+void Panel::keys_section() {
+  if (!ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) return;
+  const char* rows[][2] = {{"left click", "target for the selection (or select the drone under it)"},
+                           {"shift + left click", "append a waypoint"},
+                           {"right drag", "orbit"},
+                           {"middle drag, ctrl + right drag", "pan"},
+                           {"wheel", "zoom"},
+                           {"F", "follow the selection"},
+                           {"G", "click picks the ground / the target plane"},
+                           {"Space", "pause / resume"},
+                           {". (period)", "single step while paused"},
+                           {"R", "reset"},
+                           {"P", "push the selection"},
+                           {"A / Tab", "select all / the next drone"},
+                           {"Esc", "quit"}};
+  for (const auto& r : rows) {
+    ImGui::TableNextRow();
+    ImGui::TableSetColumnIndex(0);
+    ImGui::TextUnformatted(r[0]);
+    ImGui::TableSetColumnIndex(1);
+    ImGui::TextUnformatted(r[1]);
+  }
+  ImGui::EndTable();
+}
+
+void Panel::draw(int width, int height, LoopState& loop) {
+  const std::size_t f = focus();
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(width) - kWidth, 0.0f), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(kWidth, static_cast<float>(height)), ImGuiCond_Always);
+  ImGui::Begin("dronesim", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (in_->session().world().size() == 0) {
+    ImGui::End();
+    return;
+  }
+  metrics_section(f, loop);
+  if (ImGui::CollapsingHeader("Drones", ImGuiTreeNodeFlags_DefaultOpen)) drones_section();
+  if (ImGui::CollapsingHeader("Target", ImGuiTreeNodeFlags_DefaultOpen)) target_section(f);
+  if (ImGui::CollapsingHeader("Controller", ImGuiTreeNodeFlags_DefaultOpen)) controller_section(f);
+  if (ImGui::CollapsingHeader("Poles at hover", ImGuiTreeNodeFlags_DefaultOpen)) poles_section(f);
+  if (ImGui::CollapsingHeader("Plots (last 10 s)", ImGuiTreeNodeFlags_DefaultOpen)) plots_section(f);
+  if (ImGui::CollapsingHeader("World", ImGuiTreeNodeFlags_DefaultOpen)) world_section(loop);
+  if (ImGui::CollapsingHeader("Mouse and keys")) keys_section();
+  if (ImGui::Button("Quit (Esc)")) loop.quit = true;
+  ImGui::End();
+}
+
+}  // namespace dronesim

@@ -1,0 +1,276 @@
+#include "gui/window.hpp"
+
+#include <epoxy/gl.h>
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+#include "gui/interaction.hpp"
+#include "gui/overlay.hpp"
+#include "gui/panel.hpp"
+#include "render/image.hpp"
+#include "render/renderer.hpp"
+
+namespace dronesim {
+namespace {
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+/// What the GLFW callbacks need; held by the window's user pointer.
+struct WindowInput {
+  Interaction* input = nullptr;
+  LoopState* loop = nullptr;
+  double press_x = 0, press_y = 0;  ///< where the left button went down, window pixels
+  bool left_down = false;
+  double scale = 1.0;               ///< framebuffer pixels per window pixel
+};
+
+WindowInput& state(GLFWwindow* w) { return *static_cast<WindowInput*>(glfwGetWindowUserPointer(w)); }
+
+void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
+  WindowInput& s = state(w);
+  if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+  double x = 0, y = 0;
+  glfwGetCursorPos(w, &x, &y);
+  if (action == GLFW_PRESS) {
+    s.left_down = !ImGui::GetIO().WantCaptureMouse;
+    s.press_x = x;
+    s.press_y = y;
+    return;
+  }
+  // A click is a press and release in the 3D view that barely moved.
+  if (!s.left_down) return;
+  s.left_down = false;
+  if (std::hypot(x - s.press_x, y - s.press_y) > 4.0) return;
+  InputEvent e;
+  e.kind = InputEvent::Kind::click;
+  e.pixel = Eigen::Vector2d(x, y) * s.scale;
+  e.shift = (mods & GLFW_MOD_SHIFT) != 0;
+  s.input->handle(e);
+}
+
+void on_scroll(GLFWwindow* w, double, double dy) {
+  if (ImGui::GetIO().WantCaptureMouse) return;
+  InputEvent e;
+  e.kind = InputEvent::Kind::wheel;
+  e.wheel = dy;
+  state(w).input->handle(e);
+}
+
+void on_key(GLFWwindow* w, int key, int, int action, int) {
+  if (action != GLFW_PRESS || ImGui::GetIO().WantCaptureKeyboard) return;
+  WindowInput& s = state(w);
+  const char* name = nullptr;
+  switch (key) {
+    case GLFW_KEY_SPACE: name = "space"; break;
+    case GLFW_KEY_PERIOD: name = "period"; break;
+    case GLFW_KEY_R: name = "r"; break;
+    case GLFW_KEY_F: name = "f"; break;
+    case GLFW_KEY_G: name = "g"; break;
+    case GLFW_KEY_A: name = "a"; break;
+    case GLFW_KEY_TAB: name = "tab"; break;
+    case GLFW_KEY_P: name = "p"; break;
+    case GLFW_KEY_ESCAPE: s.loop->quit = true; return;
+    default: return;
+  }
+  InputEvent e;
+  e.kind = InputEvent::Kind::key;
+  e.key = name;
+  s.input->handle(e);
+}
+
+Image read_window(int width, int height) {
+  std::vector<std::uint8_t> raw(static_cast<std::size_t>(width) * height * 4);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
+  Image img(width, height);
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* src = &raw[static_cast<std::size_t>(height - 1 - y) * width * 4];
+    for (int x = 0; x < width; ++x) std::copy(src + 4 * x, src + 4 * x + 3, img.at(x, y));
+  }
+  return img;
+}
+
+/// Owns GLFW and the window, so that every way out of run_window releases them.
+struct Glfw {
+  GLFWwindow* window = nullptr;
+  Glfw(int width, int height, const std::string& title) {
+    glfwSetErrorCallback([](int, const char* what) { std::fprintf(stderr, "dronesim: GLFW: %s\n", what); });
+    if (!glfwInit()) throw std::runtime_error("cannot open a window: no display (run under xvfb-run, or set DISPLAY)");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
+    if (!window) {
+      glfwTerminate();
+      throw std::runtime_error("cannot open an OpenGL 3.3 core window");
+    }
+    glfwMakeContextCurrent(window);
+  }
+  ~Glfw() {
+    glfwDestroyWindow(window);
+    glfwTerminate();
+  }
+};
+
+}  // namespace
+
+int run_window(const Scene& scene, const GuiOptions& options) {
+  Glfw glfw(options.width, options.height, "dronesim - " + scene.name);
+  GLFWwindow* window = glfw.window;
+  // Frame-limited runs (CI, measurements) draw as fast as they can; a person gets vsync.
+  glfwSwapInterval(options.max_frames > 0 ? 0 : 1);
+
+  SessionOptions so;
+  so.seed = options.seed;
+  so.out_dir = options.out_dir;
+  so.trace_seconds = 60.0;
+  Session session(scene, so);
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(window, &fb_w, &fb_h);
+  const auto view_width = [&](int w) { return std::max(64, w - static_cast<int>(Panel::kWidth)); };
+  Interaction input(session, view_width(fb_w), fb_h);
+  input.add_script(scene.inputs);
+  session.add_listener(&input);
+  if (!options.record.empty()) input.record_to(options.record);
+
+  LoopState loop;
+  loop.speed = options.speed;
+  WindowInput callbacks{&input, &loop};
+  glfwSetWindowUserPointer(window, &callbacks);
+  // Ours first: the ImGui backend chains to the callbacks installed before it.
+  glfwSetMouseButtonCallback(window, on_mouse_button);
+  glfwSetScrollCallback(window, on_scroll);
+  glfwSetKeyCallback(window, on_key);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330");
+  Panel panel(input);
+  Renderer renderer(RenderOptions{view_width(fb_w), fb_h, 1024}, default_mesh_dir());
+  Trails trails;
+
+  const double hz = scene.world.physics_hz;
+  double last = now(), ticks_due = 0.0, fps_since = last;
+  long frames = 0, fps_frames = 0;
+  std::vector<double> frame_times;
+  double prev_x = 0, prev_y = 0;
+  glfwGetCursorPos(window, &prev_x, &prev_y);
+  const double start = now();
+  while (!glfwWindowShouldClose(window) && !loop.quit && (options.max_frames < 0 || frames < options.max_frames)) {
+    glfwPollEvents();
+    int win_w = 0, win_h = 0;
+    glfwGetWindowSize(window, &win_w, &win_h);
+    glfwGetFramebufferSize(window, &fb_w, &fb_h);
+    callbacks.scale = win_w > 0 ? static_cast<double>(fb_w) / win_w : 1.0;
+    input.set_viewport(view_width(fb_w), std::max(1, fb_h));
+    renderer.resize(view_width(fb_w), std::max(1, fb_h));
+
+    // Right drag orbits; middle drag or Ctrl + right drag pans (outside the panel).
+    double x = 0, y = 0;
+    glfwGetCursorPos(window, &x, &y);
+    const bool right = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+    const bool middle = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+    if ((right || middle) && !io.WantCaptureMouse && (x != prev_x || y != prev_y)) {
+      const bool ctrl = glfwGetKey(window, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS || glfwGetKey(window, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+      InputEvent e;
+      e.kind = InputEvent::Kind::drag;
+      e.button = (middle || ctrl) ? 2 : 1;
+      e.delta = Eigen::Vector2d(x - prev_x, y - prev_y) * callbacks.scale;
+      input.handle(e);
+    }
+    prev_x = x;
+    prev_y = y;
+
+    // Advance the simulation: whole ticks, never faster than the loop asks.
+    const double t = now();
+    const double wall_dt = std::min(0.1, t - last);
+    last = t;
+    const double budget_end = t + (loop.as_fast_as_possible ? 0.014 : 0.05);
+    const long before = session.ticks();
+    if (session.paused()) {
+      session.step();  // applies what was asked (resume, a single step) and nothing else
+      ticks_due = 0.0;
+    } else if (loop.as_fast_as_possible) {
+      while (now() < budget_end && session.step()) {}
+      ticks_due = 0.0;
+    } else {
+      ticks_due += wall_dt * loop.speed * hz;
+      while (ticks_due >= 1.0 && session.step()) {
+        ticks_due -= 1.0;
+        if ((session.ticks() & 63) == 0 && now() > budget_end) {
+          ticks_due = 0.0;  // cannot keep up: run slower than asked rather than freeze
+          break;
+        }
+      }
+      if (session.paused()) ticks_due = 0.0;
+    }
+    const double sim_advanced = static_cast<double>(session.ticks() - before) / hz;
+
+    // Draw: the 3D view into the renderer's framebuffer, copied to the window; the panel over it.
+    Snapshot snap = take_snapshot(session.world());
+    trails.record(snap, scene.camera.trail_seconds);
+    mark_selection(snap, input);
+    renderer.draw(snap, input.camera(), scene.camera);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fb_w, fb_h);
+    glClearColor(0.1f, 0.1f, 0.12f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    renderer.blit_to_window(view_width(fb_w), fb_h);
+    glViewport(0, 0, fb_w, fb_h);
+
+    panel.sample();
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    panel.draw(fb_w, fb_h, loop);
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+    ++frames;
+    ++fps_frames;
+    if (t - fps_since >= 0.5) {
+      loop.fps = static_cast<double>(fps_frames) / (t - fps_since);
+      fps_frames = 0;
+      fps_since = t;
+    }
+    loop.rtf = wall_dt > 0.0 ? sim_advanced / wall_dt : 0.0;
+    frame_times.push_back(now() - t);
+    if (options.max_frames > 0 && frames == options.max_frames && !options.screenshot.empty()) {
+      write_png(options.screenshot, read_window(fb_w, fb_h));
+    }
+    glfwSwapBuffers(window);
+  }
+  const double elapsed = now() - start;
+  input.close_recording();
+  session.finish();
+
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+
+  std::sort(frame_times.begin(), frame_times.end());
+  const double median = frame_times.empty() ? 0.0 : frame_times[frame_times.size() / 2];
+  std::printf("%s: %ld frames in %.2f s: %.1f fps (median frame %.1f ms, %zu drones, %dx%d), %.3f s simulated\n",
+              scene.name.c_str(), frames, elapsed, static_cast<double>(frames) / std::max(1e-9, elapsed), 1e3 * median,
+              session.world().size(), fb_w, fb_h, session.world().time());
+  return 0;
+}
+
+}  // namespace dronesim
