@@ -374,7 +374,11 @@ void Panel::metrics_section(std::size_t f, const LoopState& loop) {
   show("rise", m.rise_time_s, "s");
   show("settling (2%)", m.settling_time_s, "s");
   show("steady error", m.steady_state_error, "m");
-  ImGui::Text("t = %.2f s   %.0f fps   %.2fx real time%s", s.world().time(), loop.fps, loop.rtf, s.paused() ? "   PAUSED" : "");
+  if (loop.fps > 0.0) {
+    ImGui::Text("t = %.2f s   %.0f fps   %.2fx real time%s", s.world().time(), loop.fps, loop.rtf, s.paused() ? "   PAUSED" : "");
+  } else {
+    ImGui::Text("t = %.2f s   (headless frame)%s", s.world().time(), s.paused() ? "   PAUSED" : "");
+  }
   for (const std::string& msg : s.messages()) ImGui::TextColored(kRed, "%s", msg.c_str());
 }
 

@@ -29,8 +29,13 @@ dronesim_test(test_interaction SOURCES test_interaction.cpp LIBS dronesim_intera
 # Rendering through EGL (llvmpipe on CI). The goldens are compared, never skipped.
 dronesim_test(test_render SOURCES test_render.cpp LIBS dronesim_render)
 target_compile_definitions(test_render PRIVATE DRONESIM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+# The GUI: panel golden (headless), the window under xvfb-run, record in the window -> replay.
+dronesim_test(test_gui SOURCES test_gui.cpp LIBS dronesim_gui)
+target_compile_definitions(test_gui PRIVATE DRONESIM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+add_dependencies(test_gui dronesim)
 # Regenerates the goldens on purpose; look at tests/golden/*.png before committing them.
 add_custom_target(update-goldens
   COMMAND ${CMAKE_COMMAND} -E env DRONESIM_UPDATE_GOLDENS=1 $<TARGET_FILE:test_render> --gtest_filter=Golden.*
-  DEPENDS test_render
+  COMMAND ${CMAKE_COMMAND} -E env DRONESIM_UPDATE_GOLDENS=1 $<TARGET_FILE:test_gui> --gtest_filter=Golden.*
+  DEPENDS test_render test_gui
   COMMENT "Re-rendering tests/golden/*.png")

@@ -16,13 +16,13 @@
 #include "render/renderer.hpp"
 #include "engine/runner.hpp"
 #include "engine/world.hpp"
+#include "golden.hpp"
 #include "support.hpp"
 
 using namespace dronesim;
 
 namespace {
 
-const std::string kOutDir = DRONESIM_TEST_OUTPUT;
 
 /// One GL context and renderer for the whole test program.
 struct Gl {
@@ -45,35 +45,6 @@ Image render_scene(Scene s, const std::function<void(World&)>& before = {}) {
 
 Scene golden_scene(const std::string& name) { return load_scene(test::source_path("tests/scenes/render_" + name + ".yaml")); }
 
-/// Compares against tests/golden/NAME.png; on failure writes actual, expected and diff beside
-/// the test output and says where. A missing golden fails and leaves the candidate there.
-void expect_matches_golden(const std::string& name, const Image& actual) {
-  const std::string golden = test::source_path("tests/golden/" + name + ".png");
-  std::filesystem::create_directories(kOutDir);
-  const char* update = std::getenv("DRONESIM_UPDATE_GOLDENS");
-  if (update && std::string(update) == "1") {
-    write_png(golden, actual);
-    std::printf("updated golden %s\n", golden.c_str());
-    return;
-  }
-  const std::string base = kOutDir + "/" + name;
-  if (!std::filesystem::exists(golden)) {
-    write_png(base + "_actual.png", actual);
-    ADD_FAILURE() << "no golden " << golden << "; candidate written to " << base
-                  << "_actual.png (look at it, then set DRONESIM_UPDATE_GOLDENS=1 to accept)";
-    return;
-  }
-  const Image expected = read_png(golden);
-  const CompareResult r = compare_images(actual, expected);
-  if (!r.pass) {
-    write_png(base + "_actual.png", actual);
-    write_png(base + "_expected.png", expected);
-    if (r.same_size) write_png(base + "_diff.png", r.diff);
-    ADD_FAILURE() << name << ": " << r.failing << " pixels (" << 100.0 * r.fail_fraction
-                  << " %) differ; see " << base << "_{actual,expected,diff}.png";
-  }
-}
-
 }  // namespace
 
 TEST(Render, HeadlessContextIsOpenGl33) {
@@ -82,14 +53,14 @@ TEST(Render, HeadlessContextIsOpenGl33) {
   EXPECT_FALSE(gl().context.platform().empty());
 }
 
-TEST(Golden, SingleDroneHoveringSideView) { expect_matches_golden("hover_side", render_scene(golden_scene("hover_side"))); }
-TEST(Golden, TiltedDroneInFlight) { expect_matches_golden("tilted_flight", render_scene(golden_scene("tilted_flight"))); }
-TEST(Golden, SwarmOfNineFromAbove) { expect_matches_golden("swarm_top", render_scene(golden_scene("swarm_top"))); }
-TEST(Golden, CloseUpPropellersAndTargetStar) { expect_matches_golden("closeup", render_scene(golden_scene("closeup"))); }
+TEST(Golden, SingleDroneHoveringSideView) { test::expect_matches_golden("hover_side", render_scene(golden_scene("hover_side"))); }
+TEST(Golden, TiltedDroneInFlight) { test::expect_matches_golden("tilted_flight", render_scene(golden_scene("tilted_flight"))); }
+TEST(Golden, SwarmOfNineFromAbove) { test::expect_matches_golden("swarm_top", render_scene(golden_scene("swarm_top"))); }
+TEST(Golden, CloseUpPropellersAndTargetStar) { test::expect_matches_golden("closeup", render_scene(golden_scene("closeup"))); }
 
 TEST(Render, SameSceneSameTimeGivesByteIdenticalPng) {
-  const std::string a = kOutDir + "/determinism_a.png", b = kOutDir + "/determinism_b.png";
-  std::filesystem::create_directories(kOutDir);
+  const std::string a = test::kOutDir + "/determinism_a.png", b = test::kOutDir + "/determinism_b.png";
+  std::filesystem::create_directories(test::kOutDir);
   write_png(a, render_scene(golden_scene("swarm_top")));
   write_png(b, render_scene(golden_scene("swarm_top")));
   const std::string da = test::read_file(a);

@@ -9,6 +9,8 @@ packages=(
   libbullet-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
   libepoxy-dev libegl-dev libgl1-mesa-dri libassimp-dev libpng-dev
+  libimgui-dev libstb-dev libglfw3-dev
+  xvfb xauth xdotool
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,129 @@
+// The GUI: the panel drawn into a headless frame (the fifth golden), the real window under
+// xvfb-run (screenshot not blank), and a session recorded in the window with synthetic input
+// (xdotool) replayed headless with identical telemetry. On CI these run, never skip: a missing
+// xvfb-run or xdotool is a failure (tools/setup.sh installs both).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "engine/runner.hpp"
+#include "golden.hpp"
+#include "gui/interaction.hpp"
+#include "gui/overlay.hpp"
+#include "render/capture.hpp"
+#include "render/gl_context.hpp"
+#include "render/renderer.hpp"
+#include "support.hpp"
+
+using namespace dronesim;
+
+namespace {
+
+/// Runs a shell command; returns its exit status.
+int shell(const std::string& cmd) {
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+bool on_path(const std::string& program) { return !find_on_path(program).empty(); }
+
+/// Fraction of pixels that differ from the first one by more than a few levels.
+double not_blank(const Image& img) {
+  long differ = 0;
+  const std::uint8_t* first = img.at(0, 0);
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint8_t* p = img.at(x, y);
+      if (std::abs(p[0] - first[0]) + std::abs(p[1] - first[1]) + std::abs(p[2] - first[2]) > 12) ++differ;
+    }
+  }
+  return static_cast<double>(differ) / (static_cast<double>(img.width) * img.height);
+}
+
+}  // namespace
+
+TEST(Golden, FrameWithThePanelOpen) {
+  // GIVEN the panel scene with its scripted click, waypoint and gain change
+  const Scene s = load_scene(test::source_path("tests/scenes/render_panel.yaml"));
+  HeadlessGl gl;
+  Session session(s, {});
+  Interaction input(session, 900, 600);
+  input.add_script(s.inputs);
+  session.add_listener(&input);
+  Renderer renderer(RenderOptions{900, 600}, default_mesh_dir());
+  PanelOverlay overlay(input);
+  // WHEN it flies and a frame is drawn with the panel over it, as `run --gui-overlay` does
+  Image frame;
+  for (double t : {0.5, 1.0, 1.5}) {
+    session.step_until(t);
+    Snapshot snap = take_snapshot(session.world());
+    mark_selection(snap, input);
+    renderer.draw(snap, input.camera(), s.camera);
+    renderer.bind_framebuffer();
+    overlay.draw(900, 600, 0.5);
+    frame = renderer.read_back();
+  }
+  // THEN the gain change reached the controller, and the frame matches the golden
+  EXPECT_EQ(session.world().drone(0).controller->config().position.kp, Eigen::Vector3d(9, 9, 10));
+  EXPECT_EQ(session.world().drone(0).waypoints.size() + 1, 2u);
+  test::expect_matches_golden("panel", frame);
+}
+
+TEST(Cli, GuiOverlayFramesShowThePanel) {
+  test::TempDir dir("overlay");
+  const std::string cmd = std::string(DRONESIM_BINARY) + " run " + test::source_path("tests/scenes/render_panel.yaml") +
+                          " --duration 0.2 --fps 10 --size 800x500 --gui-overlay --frames " + dir.str() + "/f --out " +
+                          dir.str() + "/o 2>/dev/null";
+  ASSERT_EQ(shell(cmd), 0);
+  const Image first = read_png(dir.str() + "/f/frame_000002.png");
+  // The panel is the dark strip at the right: its pixels are much darker than sky or ground.
+  long dark = 0;
+  for (int y = 0; y < first.height; ++y) {
+    for (int x = first.width - 300; x < first.width; ++x) dark += first.at(x, y)[0] < 70 ? 1 : 0;
+  }
+  EXPECT_GT(dark, 300L * first.height / 2);
+}
+
+TEST(Window, RunsUnderXvfbAndItsScreenshotIsNotBlank) {
+  ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
+  test::TempDir dir("window");
+  const std::string shot = dir.str() + "/window.png";
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x800x24' " + std::string(DRONESIM_BINARY) +
+                          " gui --max-frames 200 --screenshot " + shot + " > " + dir.str() + "/log.txt 2>&1";
+  ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
+  const Image img = read_png(shot);
+  EXPECT_EQ(img.width, 1280);
+  EXPECT_EQ(img.height, 800);
+  EXPECT_GT(not_blank(img), 0.3);
+  EXPECT_NE(test::read_file(dir.str() + "/log.txt").find("200 frames"), std::string::npos);
+}
+
+TEST(Window, SessionRecordedWithSyntheticInputReplaysIdentically) {
+  ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
+  ASSERT_TRUE(on_path("xdotool")) << "xdotool is missing (tools/setup.sh installs it)";
+  test::TempDir dir("record");
+  const std::string scene = test::source_path("scenes/click_demo.yaml");
+  const std::string rec = dir.str() + "/session.jsonl";
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x800x24' " + test::source_path("tests/gui_session.sh") + " " +
+                          DRONESIM_BINARY + " " + scene + " " + rec + " " + dir.str() + "/live > " + dir.str() +
+                          "/log.txt 2>&1";
+  ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
+  const std::string recording = test::read_file(rec);
+  // The person's clicks and keys are in it, with the camera each click was made with.
+  long clicks = 0, keys = 0;
+  for (std::size_t at = 0; (at = recording.find("\"kind\":\"click\"", at)) != std::string::npos; ++at) ++clicks;
+  for (std::size_t at = 0; (at = recording.find("\"kind\":\"key\"", at)) != std::string::npos; ++at) ++keys;
+  EXPECT_GE(clicks, 3) << recording;
+  EXPECT_GE(keys, 2) << recording;
+  ASSERT_EQ(shell(std::string(DRONESIM_BINARY) + " run " + scene + " --replay " + rec + " --out " + dir.str() +
+                  "/replay > /dev/null 2>&1"),
+            0);
+  const std::string live = test::read_file(dir.str() + "/live/telemetry.csv");
+  EXPECT_GT(live.size(), 100000u);
+  EXPECT_EQ(live, test::read_file(dir.str() + "/replay/telemetry.csv"));
+  EXPECT_EQ(test::read_file(dir.str() + "/live/summary.json").substr(0, 40),
+            test::read_file(dir.str() + "/replay/summary.json").substr(0, 40));
+}
