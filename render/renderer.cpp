@@ -214,6 +214,8 @@ struct Instance {
 };
 static_assert(sizeof(Instance) == 20 * sizeof(float));
 
+constexpr double kDetailPixels = 6.0;  ///< arm length on screen below which a drone is drawn simplified
+
 Instance instance(const Mat4& model, const Vec3& color, float emissive) {
   Instance it{};
   std::copy(model.data(), model.data() + 16, it.model);
@@ -387,6 +389,9 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
                                 Eigen::Vector3d::UnitY())
                             .cast<float>();
 
+  const Eigen::Vector3d forward = (camera.target() - camera.eye()).normalized();
+  const double focal_px = 0.5 * options_.height / std::tan(camera.fov_deg() * M_PI / 360.0);
+
   // Instances grouped by mesh: [body][arm][motor][prop] cast shadows, then [star] (markers).
   enum Group { kBody, kArm, kMotor, kProp, kStar, kGroups };
   std::vector<Instance> groups[kGroups];
@@ -400,12 +405,17 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
     // A crashed drone is drawn dark, so it stands out in a swarm.
     const Vec3 color = d.crashed ? Vec3(0.15f, 0.15f, 0.15f) : Vec3(d.color.cast<float>());
     groups[kBody].push_back(instance(transform(R, p, Vec3::Constant(L)), color, 0.0f));
+    // Level of detail: a drone whose arm spans under kDetailPixels on screen is drawn as hub
+    // and arms only (its motors and propellers would be sub-pixel); swarms stay cheap to watch.
+    const double depth = std::max(Camera::kNear, (d.p_W - camera.eye()).dot(forward));
+    const bool detailed = d.arm_length * focal_px / depth >= kDetailPixels;
     for (int r = 0; r < 4; ++r) {
       const Vec3 rp = d.rotor_positions.col(r).cast<float>();
       const float yaw = std::atan2(rp.y(), rp.x());
       const float len = rp.head<2>().norm();
       const Eigen::Matrix3f Rz = Eigen::AngleAxisf(yaw, Vec3::UnitZ()).toRotationMatrix();
       groups[kArm].push_back(instance(transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f));
+      if (!detailed) continue;
       const Vec3 pod = p + R * rp;
       groups[kMotor].push_back(instance(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f));
       const float angle = static_cast<float>(std::fmod(d.rotor_angles[r], 2.0 * M_PI));
