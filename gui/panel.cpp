@@ -380,6 +380,7 @@ void Panel::metrics_section(std::size_t f, const LoopState& loop) {
     ImGui::Text("t = %.2f s   (headless frame)%s", s.world().time(), s.paused() ? "   PAUSED" : "");
   }
   for (const std::string& msg : s.messages()) ImGui::TextColored(kRed, "%s", msg.c_str());
+  if (!in_->last_error().empty()) ImGui::TextColored(kRed, "input refused: %s", in_->last_error().c_str());
 }
 
 void Panel::poles_section(std::size_t f) {

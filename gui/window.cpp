@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "gui/interaction.hpp"
@@ -102,12 +103,20 @@ Image read_window(int width, int height) {
   return img;
 }
 
+std::string& last_glfw_error() {
+  static std::string what;
+  return what;
+}
+
 /// Owns GLFW and the window, so that every way out of run_window releases them.
 struct Glfw {
   GLFWwindow* window = nullptr;
   Glfw(int width, int height, const std::string& title) {
-    glfwSetErrorCallback([](int, const char* what) { std::fprintf(stderr, "dronesim: GLFW: %s\n", what); });
-    if (!glfwInit()) throw std::runtime_error("cannot open a window: no display (run under xvfb-run, or set DISPLAY)");
+    // GLFW's reason goes into our one line rather than onto stderr by itself.
+    glfwSetErrorCallback([](int, const char* what) { last_glfw_error() = what; });
+    if (!glfwInit()) {
+      throw std::runtime_error("cannot open a window (" + last_glfw_error() + "): run under xvfb-run, or set DISPLAY");
+    }
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -115,7 +124,7 @@ struct Glfw {
     window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
     if (!window) {
       glfwTerminate();
-      throw std::runtime_error("cannot open an OpenGL 3.3 core window");
+      throw std::runtime_error("cannot open an OpenGL 3.3 core window (" + last_glfw_error() + ")");
     }
     glfwMakeContextCurrent(window);
   }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <filesystem>
 #include <sstream>
 
 #include "engine/telemetry.hpp"
@@ -157,4 +158,32 @@ TEST(Cli, AnalyzeReportsTheLessonsAltitudeAxisAsJsonAndRejectsBadMatrices) {
   const Result r = run_cli("analyze " + bad, dir.str());
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err, bad + ":1:13: A: rows must all have 2 entries\n");
+}
+
+TEST(Cli, GuiWithoutADisplayIsOneLineAndExitStatusOne) {
+  dronesim::test::TempDir dir("cli_gui");
+  const std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(DRONESIM_BINARY) +
+                          " gui --max-frames 2 >/dev/null 2>" + dir.str() + "/err.txt";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  const std::string err = dronesim::test::read_file(dir.str() + "/err.txt");
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("xvfb-run"), std::string::npos) << err;
+}
+
+TEST(Cli, GuiFlagsAndReplayFilesAreCheckedLikeScenes) {
+  dronesim::test::TempDir dir("cli_gui_flags");
+  const std::string scene = dronesim::test::source_path("scenes/default.yaml");
+  Result r = run_cli("run " + scene + " --gui-overlay --out " + dir.str() + "/o", dir.str());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err.rfind("command-line:1:", 0), 0u) << r.err;
+  r = run_cli("gui " + scene + " --speed 50", dir.str());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--speed"), std::string::npos) << r.err;
+  const std::string rec = dir.write("bad.jsonl", "{\"dronesim_recording\": 1}\n{\"tick\": 5, \"kind\": \"teleport\"}\n");
+  r = run_cli("run " + scene + " --replay " + rec + " --out " + dir.str() + "/o", dir.str());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, rec + ":2:1: kind: unknown event kind 'teleport'\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/o/telemetry.csv"));
 }
