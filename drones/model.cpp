@@ -85,17 +85,17 @@ QuadrotorModel load_model(const std::string& path) {
   const YAML::Node root = load_yaml_file(path);
   const YamlMap m(root, path, "",
                   {"name", "source", "mass", "inertia", "rotors", "c_f", "c_d", "motor_tau", "w_min", "w_max",
-                   "drag", "collision", "prop_radius", "controller"});
+                   "drag", "collision", "prop_radius", "rotor_inertia", "ground_effect", "controller"});
   QuadrotorModel q;
   q.file = path;
   q.name = m.string("name", std::filesystem::path(path).stem().string());
   q.mass = m.positive("mass");
   q.inertia = m.vec3("inertia");
   if ((q.inertia.array() <= 0.0).any()) m.fail("inertia", "principal moments must be positive");
-  // A rigid body has Ixx + Iyy >= Izz (and cyclic). Published Crazyflie values break this by
-  // 1 % (RotorPy: 1.43e-5 + 1.43e-5 < 2.89e-5), so allow a 2 % slack for measured data.
+  // A rigid body has Ixx + Iyy >= Izz (and cyclic); a flat body is the equality, hence the
+  // rounding allowance only.
   const Eigen::Vector3d& I = q.inertia;
-  const double slack = 1.02;
+  const double slack = 1.0 + 1e-9;
   if (slack * (I.x() + I.y()) < I.z() || slack * (I.y() + I.z()) < I.x() || slack * (I.x() + I.z()) < I.y()) {
     m.fail("inertia", "violates the triangle inequality of a rigid body (Ixx + Iyy >= Izz, and cyclic)");
   }
@@ -133,6 +133,11 @@ QuadrotorModel load_model(const std::string& path) {
     if ((q.collision_half_extents.array() <= 0.0).any()) c.fail("half_extents", "must be positive");
   }
   q.prop_radius = m.positive("prop_radius", q.prop_radius);
+  q.ground_effect = m.boolean("ground_effect", m.has("prop_radius"));
+  q.rotor_inertia = m.non_negative("rotor_inertia", 0.0);
+  if (q.rotor_inertia > 0.1 * q.inertia.minCoeff()) {
+    m.fail("rotor_inertia", "more than a tenth of the airframe's smallest moment of inertia: not a rotor");
+  }
   if (m.has("controller")) {
     read_controller_config(m, "controller", q.controller);
   }

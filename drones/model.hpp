@@ -31,7 +31,9 @@ struct QuadrotorModel {
   Eigen::Vector3d drag_linear = Eigen::Vector3d::Zero();   ///< body-axis drag, N/(m/s)
   Eigen::Vector3d drag_rotor = Eigen::Vector3d::Zero();    ///< rotor-induced drag, N/((rad/s)*(m/s)), times sum |w_i|
   Eigen::Vector3d collision_half_extents = Eigen::Vector3d(0.3, 0.3, 0.05);  ///< box, m
-  double prop_radius = 0.1;                                ///< m, for rendering
+  double prop_radius = 0.1;                                ///< m: rendering, and ground effect
+  double rotor_inertia = 0.0;                              ///< J_r of one rotor + propeller about its axis, kg*m^2
+  bool ground_effect = false;                              ///< thrust gain near the ground (default: on when the file gives prop_radius)
   ctrl::ControllerConfig controller;                       ///< default controller and gains
 
   double arm_length() const;   ///< mean distance of the rotors from the COM in the xy plane, m

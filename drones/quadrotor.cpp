@@ -25,6 +25,8 @@ Quadrotor::Quadrotor(const QuadrotorModel& model, const Airframe& airframe, cons
   body_->setAngularVelocity(to_bt(init.q_WB.normalized() * init.w_B));
 
   motor_alpha_ = model.motor_tau > 0.0 ? 1.0 - std::exp(-physics_dt / model.motor_tau) : 1.0;
+  motor_mean_ = model.motor_tau > 0.0 ? model.motor_tau / physics_dt * motor_alpha_ : 0.0;
+  q_ref_ = init.q_WB.normalized();
   const double w0 = init.rotor_speed < 0.0 ? model.hover_speed() : init.rotor_speed;
   set_rotor_speeds(Eigen::Vector4d::Constant(std::clamp(w0, model.w_min, model.w_max)));
 }
@@ -34,15 +36,28 @@ ctrl::State Quadrotor::state() const {
   ctrl::State s;
   s.p_W = to_eigen(T.getOrigin());
   s.q_WB = to_eigen(T.getRotation());
+  if (s.q_WB.dot(q_ref_) < 0.0) s.q_WB.coeffs() = -s.q_WB.coeffs();
   s.v_W = to_eigen(body_->getLinearVelocity());
   s.w_B = s.q_WB.conjugate() * to_eigen(body_->getAngularVelocity());
   return s;
 }
 
+void Quadrotor::settle_attitude_sign() { q_ref_ = state().q_WB; }
+
+double Quadrotor::ground_effect_gain(double prop_radius, double height) {
+  const double h = std::max(height, 0.5 * prop_radius);
+  const double r = prop_radius / (4.0 * h);
+  return 1.0 / (1.0 - r * r);
+}
+
 void Quadrotor::update_motors() {
   const Eigen::Vector4d target = w_cmd_.cwiseMax(model_->w_min).cwiseMin(model_->w_max);
-  w_ += motor_alpha_ * (target - w_);
-  angles_ -= model_->spins.cwiseProduct(w_) * dt_;
+  const Eigen::Vector4d w0 = w_;
+  w_ = w0 + motor_alpha_ * (target - w0);
+  w_mean_ = target + motor_mean_ * (w0 - target);
+  w_dot_ = (w_ - w0) / dt_;
+  // The exact integral of the speed over the step.
+  angles_ -= model_->spins.cwiseProduct(w_mean_) * dt_;
 }
 
 void Quadrotor::apply_forces(const Eigen::Vector3d& wind_W, const Eigen::Vector3d& external_force_W) {
@@ -51,14 +66,25 @@ void Quadrotor::apply_forces(const Eigen::Vector3d& wind_W, const Eigen::Vector3
   const btVector3 z_W = R.getColumn(2);
   const QuadrotorModel& m = *model_;
 
+  const btVector3& p_W = T.getOrigin();
   double yaw_torque = 0.0;
   double speed_sum = 0.0;
+  double spin_sum = 0.0;  // sum s_i w_bar_i, rad/s
   for (int i = 0; i < 4; ++i) {
-    const double u = w_[i] * std::abs(w_[i]);
+    const double w = w_mean_[i];
+    const double u = w * std::abs(w);
     const btVector3 r_W = R * to_bt(Eigen::Vector3d(m.rotor_positions.col(i)));
-    body_->applyForce(z_W * (m.c_f * u), r_W);
+    // Only a rotor that blows down onto the ground (body z up) gains from it.
+    const double gain = ground_effect_ && z_W.z() > 0.0 ? ground_effect_gain(m.prop_radius, p_W.z() + r_W.z()) : 1.0;
+    body_->applyForce(z_W * (gain * m.c_f * u), r_W);
     yaw_torque += m.spins[i] * m.c_d * u;
-    speed_sum += std::abs(w_[i]);
+    speed_sum += std::abs(w);
+    spin_sum += m.spins[i] * w;
+  }
+  if (m.rotor_inertia > 0.0) {
+    yaw_torque += m.rotor_inertia * m.spins.dot(w_dot_);
+    const btVector3 w_B = body_->getAngularVelocity() * R;  // R^T w_W
+    body_->applyTorque(R * btVector3(w_B.y(), -w_B.x(), 0.0) * (m.rotor_inertia * spin_sum));
   }
   body_->applyTorque(z_W * yaw_torque);
 

@@ -1,8 +1,17 @@
 // One quadrotor as a Bullet rigid body, with its rotors and motors.
-// Each physics step: motors follow their commands with a first-order lag (exact discretisation
-// w += (1 - exp(-dt/tau)) (w_cmd - w)) and saturate at [w_min, w_max]; then every rotor's thrust
-// T_i = c_f w_i|w_i| is applied along body z at that rotor's position, the reaction torque
-// sum s_i c_d w_i|w_i| about body z, and drag F_B = -(D_lin + D_rot sum|w_i|) (R^T (v - v_wind)).
+// Each physics step: motors follow their commands (saturated at [w_min, w_max]) with a first-order
+// lag, solved exactly: w(t) = w_c + (w_0 - w_c) e^(-t/tau). The forces of the step use the step's
+// mean speed w_bar = w_c + (w_0 - w_c) (tau/dt)(1 - e^(-dt/tau)), not the end-of-step one (which
+// would lead the motor by a step). Then every rotor's thrust T_i = k_ge,i c_f w_bar_i|w_bar_i| is
+// applied along body z at that rotor's position, with the ground-effect gain (Cheeseman-Bennett)
+// k_ge = 1 / (1 - (R / 4h)^2) at rotor height h, h clamped to >= R/2 (k_ge <= 4/3); the reaction
+// torque sum s_i c_d w_bar_i|w_bar_i| about body z; drag F_B = -(D_lin + D_rot sum|w_bar_i|) R^T (v - v_wind);
+// and, with rotor inertia J_r, the torques of the spinning rotors. A rotor whose reaction torque on
+// the body has sign s_i spins about -s_i e_z (angular momentum h_i = -s_i J_r w_i e_z), so Euler's
+// equation with internal rotors, J w_dot + w x (J w + sum h_i) + sum h_i_dot = tau, puts on the body
+//   spin-up reaction   + J_r (sum s_i w_dot_i) e_z
+//   gyroscopic         + J_r (w_B x e_z) (sum s_i w_bar_i)
+// (with s_i the rotor's spin direction instead, both read with a minus sign).
 // Mass and inertia come from the model, not from the collision box.
 #pragma once
 
@@ -48,14 +57,27 @@ class Quadrotor {
   btRigidBody& body() { return *body_; }
   const btRigidBody& body() const { return *body_; }
 
-  /// True state from the body's own transform (no motion-state interpolation).
+  /// True state from the body's own transform (no motion-state interpolation). The quaternion
+  /// is kept on the hemisphere of the last settled one (no sign jumps from row to row).
   ctrl::State state() const;
+  /// Once per physics tick, after Bullet's step: the current attitude becomes the reference
+  /// hemisphere for state(). (Not in state() itself, which drawing may call at any time.)
+  void settle_attitude_sign();
+  /// Thrust gain near the ground at z = 0 (set by the world: its ground and the model's option).
+  void set_ground_effect(bool on) { ground_effect_ = on && model_->prop_radius > 0.0; }
+  /// The Cheeseman-Bennett gain at rotor height h above the ground, clamped (see above).
+  static double ground_effect_gain(double prop_radius, double height);
 
   void set_rotor_commands(const Eigen::Vector4d& w_cmd) { w_cmd_ = w_cmd; }
   const Eigen::Vector4d& rotor_commands() const { return w_cmd_; }
   const Eigen::Vector4d& rotor_speeds() const { return w_; }
+  /// Mean rotor speeds over the last motor step, rad/s: what the forces of the step use.
+  const Eigen::Vector4d& mean_rotor_speeds() const { return w_mean_; }
   /// Sets the rotor speeds directly (tests, resets).
-  void set_rotor_speeds(const Eigen::Vector4d& w) { w_ = w_cmd_ = w; }
+  void set_rotor_speeds(const Eigen::Vector4d& w) {
+    w_ = w_cmd_ = w_mean_ = w;
+    w_dot_.setZero();
+  }
 
   /// Advances the motors by one physics step.
   void update_motors();
@@ -72,7 +94,12 @@ class Quadrotor {
   std::unique_ptr<btRigidBody> body_;             ///< the rigid body
   Eigen::Vector4d w_ = Eigen::Vector4d::Zero();   ///< rotor speeds, rad/s
   Eigen::Vector4d w_cmd_ = Eigen::Vector4d::Zero();  ///< commanded rotor speeds, rad/s
+  Eigen::Vector4d w_mean_ = Eigen::Vector4d::Zero();  ///< mean speeds over the last step, rad/s
+  Eigen::Vector4d w_dot_ = Eigen::Vector4d::Zero();   ///< (w_end - w_start) / dt over the last step, rad/s^2
   double motor_alpha_ = 1.0;                      ///< 1 - exp(-dt/tau)
+  double motor_mean_ = 0.0;                       ///< (tau/dt)(1 - exp(-dt/tau)): weight of w_0 - w_c in the mean
+  bool ground_effect_ = false;
+  Eigen::Quaterniond q_ref_ = Eigen::Quaterniond::Identity();  ///< hemisphere reference for state()
   double dt_ = 0.0;                               ///< physics step, s
   Eigen::Vector4d angles_ = Eigen::Vector4d::Zero();  ///< propeller angles, rad
 };

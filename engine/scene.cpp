@@ -165,7 +165,7 @@ Scene load_scene(const std::string& path) {
   for (std::size_t i = 0; i < drones.size(); ++i) {
     const YamlMap d(drones[i], path, "drones[" + std::to_string(i) + "]",
                     {"name", "model", "position", "orientation", "rpy", "velocity", "angular_velocity",
-                     "rotor_speed", "controller", "target", "yaw", "color"});
+                     "rotor_speed", "controller", "target", "yaw", "color", "ground_effect"});
     DroneDesc dd;
     dd.name = d.string("name", "d" + std::to_string(i));
     if (!names.insert(dd.name).second) d.fail("name", "duplicate drone name '" + dd.name + "'");
@@ -188,6 +188,7 @@ Scene load_scene(const std::string& path) {
     dd.target = d.vec3("target", dd.init.p_W);
     dd.yaw = d.number("yaw", 0.0);
     dd.color = d.vec3("color", dd.color);
+    dd.ground_effect = d.boolean("ground_effect", dd.model->ground_effect);
     if ((dd.color.array() < 0.0).any() || (dd.color.array() > 1.0).any()) d.fail("color", "components must be in [0, 1]");
 
     dd.controller = dd.model->controller;

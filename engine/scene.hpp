@@ -37,6 +37,7 @@ struct DroneDesc {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< initial position setpoint, m
   double yaw = 0.0;                                  ///< heading setpoint, rad
   Eigen::Vector3d color = Eigen::Vector3d(0.9, 0.3, 0.2);  ///< RGB in [0, 1], for rendering
+  bool ground_effect = false;                        ///< thrust gain near the ground (default: the model's)
 };
 
 struct EventDesc {

@@ -103,6 +103,7 @@ void World::build() {
     if (init.rotor_speed < 0.0) init.rotor_speed = d.model->hover_speed(scene.world.gravity);
     r.quad = std::make_unique<Quadrotor>(*d.model, *frame, init, dt_);
     r.quad->body().setUserIndex(static_cast<int>(i));
+    r.quad->set_ground_effect(scene.world.ground && d.ground_effect);
     r.controller = ctrl::make_controller(d.controller, d.model->vehicle(scene.world.gravity));
     r.control_every = std::lround(scene.world.physics_hz / d.controller.rate_hz);
     r.setpoint.p_W = d.target;
@@ -262,6 +263,9 @@ void World::step() {
 
   // maxSubSteps = 0: exactly one step of dt_, no interpolation, forces cleared afterwards.
   dynamics_->stepSimulation(dt_, 0);
+  for (DroneRuntime& d : drones_) {
+    if (d.in_world) d.quad->settle_attitude_sign();
+  }
   ++tick_;
   check_contacts();
   advance_waypoints();

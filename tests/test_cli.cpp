@@ -54,7 +54,7 @@ TEST(Cli, BadSceneIsOneLineAndExitStatusTwoAndNoOutput) {
   const Result r = run_cli("run " + scene + " --out " + dir.str() + "/out", dir.str());
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err, scene + ":3:54: drones[0].mass: unknown key (expected one of: name, model, position, orientation, "
-                           "rpy, velocity, angular_velocity, rotor_speed, controller, target, yaw, color)\n");
+                           "rpy, velocity, angular_velocity, rotor_speed, controller, target, yaw, color, ground_effect)\n");
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/out"));
 }
 

@@ -235,3 +235,145 @@ TEST(Physics, DronesThatTouchCountACollisionEachAndFlyOn) {
   EXPECT_EQ(w.drone(0).collisions, w.drone(1).collisions);
   EXPECT_LT(w.drone(0).collisions, 5);  // one bump, not one per step in contact
 }
+
+// --- Motor lag alignment, rotor inertia, ground effect, quaternion continuity (issue 10) ---
+
+TEST(Motors, ForcesUseTheStepMeanOfTheExactFirstOrderResponse) {
+  // GIVEN a motor at 300 rad/s commanded to 700 (tau = 20 ms, 1 ms steps)
+  auto m = seed_model();
+  InitialState init;
+  init.p_W = Eigen::Vector3d(0, 0, 50);
+  init.rotor_speed = 300.0;
+  BareWorld w(*m, init, 9.81, 1e-3);
+  w.quad.set_rotor_commands(Eigen::Vector4d::Constant(700.0));
+  // WHEN it runs 30 steps THEN each step's speed for the forces is the mean of
+  // w(t) = 700 - 400 exp(-t / tau) over that step: (1/dt) times its integral from a to b.
+  const double tau = m->motor_tau, dt = 1e-3;
+  const auto exact = [&](double t) { return 700.0 - 400.0 * std::exp(-t / tau); };  // at step ends
+  double integral = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    w.step();
+    const double a = k * dt, b = (k + 1) * dt;
+    const double mean = 700.0 - 400.0 * tau / dt * (std::exp(-a / tau) - std::exp(-b / tau));
+    ASSERT_NEAR(w.quad.mean_rotor_speeds()[0], mean, 1e-9) << k;
+    ASSERT_NEAR(w.quad.rotor_speeds()[0], exact(b), 1e-9) << k;
+    integral += w.quad.mean_rotor_speeds()[0] * dt;
+  }
+  // The angle turned is the exact integral of the speed (no one-step lead).
+  const double exact_integral = 700.0 * 0.03 - 400.0 * tau * (1.0 - std::exp(-0.03 / tau));
+  EXPECT_NEAR(integral, exact_integral, 1e-9);
+  EXPECT_NEAR(std::abs(w.quad.rotor_angles()[0]), exact_integral, 1e-9);
+}
+
+TEST(RotorInertia, SpinUpReactionMatchesTheClosedForm) {
+  // GIVEN a drone with J_r = 6e-5 kg m^2 whose two s = +1 rotors speed up (the others hold)
+  auto m = seed_model();
+  m->rotor_inertia = 6e-5;
+  InitialState init;
+  init.p_W = Eigen::Vector3d(0, 0, 50);
+  init.rotor_speed = 400.0;
+  BareWorld w(*m, init, 0.0, 1e-3);
+  Eigen::Vector4d cmd = Eigen::Vector4d::Constant(400.0);
+  for (int i = 0; i < 4; ++i) {
+    if (m->spins[i] > 0) cmd[i] = 600.0;
+  }
+  w.quad.set_rotor_commands(cmd);
+  // WHEN the motors take one step and the forces go on
+  w.quad.update_motors();
+  w.quad.apply_forces(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  // THEN torque z = sum s_i c_d w_bar_i^2 + J_r sum s_i w_dot_i, w_dot = (w_end - w_start) / dt
+  const double w_end = 600.0 - 200.0 * std::exp(-1e-3 / m->motor_tau);
+  const double w_bar = 600.0 - 200.0 * m->motor_tau / 1e-3 * (1.0 - std::exp(-1e-3 / m->motor_tau));
+  const double drag = 2.0 * m->c_d * (w_bar * w_bar - 400.0 * 400.0);
+  const double spin_up = 6e-5 * 2.0 * (w_end - 400.0) / 1e-3;
+  EXPECT_GT(spin_up, 0.5 * std::abs(drag));  // the reaction term matters here
+  EXPECT_NEAR(w.quad.body().getTotalTorque().z(), drag + spin_up, 1e-9);
+}
+
+TEST(RotorInertia, GyroscopicTorqueMatchesTheClosedForm) {
+  // GIVEN a level drone rolling at 2 rad/s with unequal rotor speeds (sum s_i w_i = 2 * 100)
+  auto m = seed_model();
+  m->rotor_inertia = 6e-5;
+  m->drag_linear.setZero();
+  InitialState init;
+  init.p_W = Eigen::Vector3d(0, 0, 50);
+  init.w_B = Eigen::Vector3d(2.0, 0.0, 0.0);
+  BareWorld w(*m, init, 0.0, 1e-3);
+  Eigen::Vector4d speeds;
+  for (int i = 0; i < 4; ++i) speeds[i] = m->spins[i] > 0 ? 550.0 : 450.0;
+  w.quad.set_rotor_speeds(speeds);
+  w.quad.apply_forces(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  // THEN the torque has J_r (w_B x e_z) sum s_i w_i = 6e-5 * (0, -2, 0) * 200 on top of the
+  // rotor moments (whose x and y parts cancel for this symmetric layout).
+  const btVector3 tau = w.quad.body().getTotalTorque();
+  EXPECT_NEAR(tau.x(), 0.0, 1e-9);
+  EXPECT_NEAR(tau.y(), -6e-5 * 2.0 * 200.0, 1e-9);
+  const double yaw = 2.0 * m->c_d * (550.0 * 550.0 - 450.0 * 450.0);
+  EXPECT_NEAR(tau.z(), yaw, 1e-9);
+}
+
+TEST(GroundEffect, ThrustGainFollowsCheesemanBennettAndIsClamped) {
+  // GIVEN level drones at several heights with their rotors at a fixed speed, no drag
+  auto m = seed_model();
+  m->drag_linear.setZero();
+  const double R = m->prop_radius, f0 = 4.0 * m->c_f * 400.0 * 400.0;
+  for (double h : {0.02, 0.05, 0.1, 0.2, 0.5, 2.0}) {
+    InitialState init;
+    init.p_W = Eigen::Vector3d(0, 0, h);
+    init.rotor_speed = 400.0;
+    BareWorld w(*m, init, 0.0, 1e-3);
+    w.quad.set_ground_effect(true);
+    w.quad.apply_forces(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    // THEN T / T_inf = 1 / (1 - (R / 4h)^2), with h held at R/2 and above (gain <= 4/3)
+    const double hh = std::max(h, R / 2);
+    const double expected = 1.0 / (1.0 - std::pow(R / (4.0 * hh), 2));
+    EXPECT_NEAR(w.quad.body().getTotalForce().z() / f0, expected, 1e-12) << h;
+    EXPECT_LE(expected, 4.0 / 3.0 + 1e-12);
+  }
+  EXPECT_NEAR(Quadrotor::ground_effect_gain(R, 0.0), 4.0 / 3.0, 1e-12);
+}
+
+TEST(GroundEffect, ALowHoverNeedsLessRotorSpeed) {
+  // GIVEN two drones hovering 12 cm up (7 cm of clearance), one with ground effect, one without
+  test::TempDir dir("ground_effect");
+  const Scene s = load_scene(dir.write("g.yaml", R"(
+name: ge
+duration: 6
+drones:
+  - {name: on, model: seed_quad, position: [0, 0, 0.12]}
+  - {name: off, model: seed_quad, position: [3, 0, 0.12], ground_effect: false}
+)"));
+  World w(s, 0);
+  for (int k = 0; k < 6000; ++k) w.step();
+  // THEN both hold the height, the first on slower rotors: gain 1/(1 - (0.1/0.48)^2) = 1.0454
+  // means a speed ratio of 1/sqrt(1.0454) = 0.978
+  const double gain = Quadrotor::ground_effect_gain(0.1, 0.12);
+  EXPECT_NEAR(gain, 1.0 / (1.0 - std::pow(0.1 / 0.48, 2)), 1e-12);
+  const double on = w.drone(0).quad->rotor_speeds().mean(), off = w.drone(1).quad->rotor_speeds().mean();
+  EXPECT_NEAR(on / off, 1.0 / std::sqrt(gain), 0.002);
+  for (int i : {0, 1}) EXPECT_NEAR(w.drone(i).quad->state().p_W.z(), 0.12, 0.005);
+}
+
+TEST(Telemetry, QuaternionStaysOnOneHemisphereWhileTumbling) {
+  // GIVEN a drone tumbling freely (rotors off, 40 m up) about an unequal-inertia axis
+  test::TempDir dir("tumble");
+  const Scene s = load_scene(dir.write("t.yaml", R"(
+name: tumble
+duration: 2
+world: {gravity: 0, ground: false}
+drones:
+  - {name: d, model: seed_quad, position: [0, 0, 40], angular_velocity: [3.0, 0.2, 2.0], rotor_speed: 0,
+     controller: {type: open_loop}}
+)"));
+  World w(s, 0);
+  Eigen::Quaterniond prev = w.drone(0).quad->state().q_WB;
+  double largest = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    w.step();
+    const Eigen::Quaterniond q = w.drone(0).quad->state().q_WB;
+    largest = std::max(largest, (q.coeffs() - prev.coeffs()).norm());
+    prev = q;
+  }
+  // THEN consecutive quaternions (1 ms apart) are close: no jumps of |dq| = 2
+  EXPECT_LT(largest, 0.01);
+}

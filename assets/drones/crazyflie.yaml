@@ -1,10 +1,15 @@
-# crazyflie: Bitcraze Crazyflie 2.0, "x" layout, with RotorPy's parameters
-# (vehicles/crazyflie_params.py, in rad/s units) and gym-pybullet-drones' drag coefficients
+# crazyflie: Bitcraze Crazyflie 2.0, "x" layout. Mass and inertia from the system identification
+# of J. Foerster, "System Identification of the Crazyflie 2.0 Nano Quadrocopter", BSc thesis,
+# ETH Zurich IDSC, 2015 (also used by CrazyS and later Crazyflie models); rotor coefficients and
+# limits from RotorPy (vehicles/crazyflie_params.py, rad/s units); drag from gym-pybullet-drones
 # (assets/cf2x.urdf). Source: ../shared/reference/vehicle-parameters.md.
 name: crazyflie
-source: "RotorPy crazyflie_params.py; drag from gym-pybullet-drones cf2x.urdf"
-mass: 0.03                          # kg (RotorPy)
-inertia: [1.43e-5, 1.43e-5, 2.89e-5]  # Ixx, Iyy, Izz, kg*m^2 (RotorPy; Izz exceeds Ixx + Iyy by 1 %, as published)
+source: "Foerster 2015 (ETH) mass and inertia; RotorPy crazyflie_params.py rotors; drag from gym-pybullet-drones cf2x.urdf"
+mass: 0.027                         # kg (Bitcraze take-off weight, the mass Foerster's inertia goes with)
+# Foerster's diagonal, 1e-6 kg*m^2: 16.571710, 16.655602, 29.261652 (the products of inertia,
+# 0.72-1.8e-6, are left out: the body axes are taken as principal). A rigid body: 16.57 + 16.66 >=
+# 29.26. (RotorPy's 1.43e-5, 1.43e-5, 2.89e-5 are not: Izz > Ixx + Iyy.)
+inertia: [1.657171e-5, 1.6655602e-5, 2.9261652e-5]  # Ixx, Iyy, Izz, kg*m^2
 # Arm 0.043 m on the diagonals (RotorPy): +-0.043/sqrt(2) = +-0.0304 m on x and y.
 # Diagonal rotors share a spin sign.
 rotors:
@@ -14,7 +19,7 @@ rotors:
   - {position: [0.0304, -0.0304, 0.0], spin: 1}
 c_f: 2.3e-8          # k_eta, N/(rad/s)^2 (RotorPy)
 c_d: 7.8e-10         # k_m, N*m/(rad/s)^2 (RotorPy)
-motor_tau: 0.072     # s (RotorPy, as given in the reference sheet)
+motor_tau: 0.072     # s (RotorPy, as given in the reference sheet; not yet checked against Foerster's step responses)
 w_min: 0.0           # rad/s (RotorPy)
 w_max: 2500.0        # rad/s (RotorPy)
 drag:
@@ -22,7 +27,11 @@ drag:
   rotor: [9.1785e-7, 9.1785e-7, 10.311e-7]  # N/((rad/s)*(m/s)), times sum |w_i| (gym-pybullet-drones)
 collision:
   half_extents: [0.045, 0.045, 0.015]   # m (CHOSEN: frame plus props)
-prop_radius: 0.0231  # m (gym-pybullet-drones 2.31348e-2)
+prop_radius: 0.0231  # m (gym-pybullet-drones 2.31348e-2): rendering and ground effect
+# Rotor + propeller inertia (CHOSEN estimate, no published value found): a 0.3 g propeller of
+# radius 23 mm as a thin rod, m (2R)^2 / 12 = 5.3e-8, plus the 7 mm coreless motor's ~1 g rotor
+# (a 3 mm cylinder, 4.5e-9).
+rotor_inertia: 5.8e-8   # kg*m^2
 # RotorPy's SE(3) gains are per unit mass / inertia: kp_pos (6.5, 6.5, 15), kd_pos (4, 4, 9),
 # kp_att 544, kd_att 46.64. Here they are multiplied by m and J (N/m, N*m/rad); see README.
 controller:

@@ -20,7 +20,12 @@ drag:
   linear: [0.0, 0.0, 0.0]   # N/(m/s) (the paper has none)
 collision:
   half_extents: [0.4, 0.4, 0.08]   # m (CHOSEN)
-prop_radius: 0.12    # m (CHOSEN), rendering only
+prop_radius: 0.12    # m (CHOSEN): rendering and ground effect
+# No rotor inertia: the paper's model has no rotor dynamics, and this vehicle reproduces its case.
+# (With an estimate of 1.2e-4 kg*m^2, a 10-inch prop, the 178-degree recovery ends 0.6 m low with
+# the yaw saturated: its 10 ms motors spin up so fast during the flip that the reaction torque
+# J_r sum s_i dw_i/dt outweighs the small yaw authority, c_d/c_f = 8e-4 m. Seen, not yet explained.)
+rotor_inertia: 0.0   # kg*m^2
 # The paper's gains: k_x = 16 m = 69.44 N/m, k_v = 5.6 m = 24.304 N/(m/s), k_R = 8.81 N*m/rad,
 # k_Omega = 2.54 N*m/(rad/s); no integral term. The tilt limit (0.6 rad) and the 2 m cap on the
 # position error are ours: with thrust saturation (the paper has none) the published k_x turns a
