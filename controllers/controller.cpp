@@ -111,6 +111,7 @@ std::string validate(const ControllerConfig& c) {
     if ((g.v.array() < 0.0).any()) return std::string("gains.") + g.name + " must not be negative";
   }
   if (!(std::isfinite(p.i_limit) && p.i_limit >= 0.0)) return "gains.i_limit must be a non-negative number";
+  if (!(p.i_zone > 0.0)) return "gains.i_zone must be positive";
   if (!(p.tilt_limit > 0.0 && p.tilt_limit <= M_PI / 2)) return "gains.tilt_limit must be in (0, pi/2] rad";
   if (!(std::isfinite(p.d_filter_tau) && p.d_filter_tau >= 0.0)) return "gains.d_filter_tau must be a non-negative number";
   if (!(p.max_position_error > 0.0)) return "gains.max_position_error must be positive";

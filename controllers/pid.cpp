@@ -39,7 +39,7 @@ double Pid::finish(double e, double d, double dt, bool external_saturation) {
   output_saturated_ = u != raw;
 
   // Forward Euler: this output used the integral up to the previous step.
-  const double step = gains_.ki * e * dt;
+  const double step = gains_.ki * std::clamp(e, -limits_.i_zone, limits_.i_zone) * dt;
   const bool saturated = output_saturated_ || external_saturation;
   const bool unwinds = step * integral_ < 0.0;
   if (!anti_windup_ || !saturated || unwinds) {

@@ -26,6 +26,11 @@ struct PidLimits {
   double u_min = -std::numeric_limits<double>::infinity();  ///< output clamp, low
   double u_max = std::numeric_limits<double>::infinity();   ///< output clamp, high
   double i_limit = std::numeric_limits<double>::infinity();  ///< |integral term| bound, output units
+  /// The integrator sees the error clamped to [-i_zone, i_zone] (error units): near the setpoint
+  /// it learns the steady disturbance at full rate, while a large step's transient feeds it no
+  /// faster than Ki i_zone (so no integrator tail after it), and a large steady offset is still
+  /// removed, only slowly.
+  double i_zone = std::numeric_limits<double>::infinity();
 };
 
 class Pid {

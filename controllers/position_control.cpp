@@ -23,6 +23,7 @@ void PositionController::apply_limits() {
     axis_[i].set_anti_windup(gains_.anti_windup);
     PidLimits lim;
     lim.i_limit = gains_.i_limit;
+    lim.i_zone = gains_.i_zone;
     if (i == 2) {
       // The rotors cannot pull down, nor push more than their sum: bound the vertical
       // correction to what is reachable so the output clamp (and anti-windup) sees it.

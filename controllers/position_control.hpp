@@ -20,6 +20,7 @@ struct PositionGains {
   Eigen::Vector3d ki{1.0, 1.0, 2.0};  ///< N/(m*s)
   Eigen::Vector3d kd{4.0, 4.0, 5.0};  ///< N/(m/s)
   double i_limit = 5.0;               ///< |integral force| bound per axis, N
+  double i_zone = std::numeric_limits<double>::infinity();  ///< integrate only within this position error per axis, m
   double tilt_limit = 0.6;            ///< max angle between b3_d and e3, rad
   double d_filter_tau = 0.0;          ///< velocity-error low-pass time constant, s
   bool anti_windup = true;            ///< conditional integration (off only for the windup lesson)

@@ -49,7 +49,7 @@ void read_controller_config(const YamlMap& parent, std::string_view key, ctrl::C
     }
   }
   if (block.has("gains")) {
-    const YamlMap g = block.map("gains", {"kp", "ki", "kd", "i_limit", "tilt_limit", "d_filter_tau", "anti_windup",
+    const YamlMap g = block.map("gains", {"kp", "ki", "kd", "i_limit", "i_zone", "tilt_limit", "d_filter_tau", "anti_windup",
                                           "k_R", "k_w", "max_position_error", "rate_feedforward"});
     auto& p = c.position;
     p.kp = g.vec3("kp", p.kp);
@@ -59,6 +59,7 @@ void read_controller_config(const YamlMap& parent, std::string_view key, ctrl::C
       if (g.has(k) && (g.vec3(k).array() < 0.0).any()) g.fail(k, "gains must not be negative");
     }
     p.i_limit = g.non_negative("i_limit", p.i_limit);
+    p.i_zone = g.positive("i_zone", p.i_zone);
     p.tilt_limit = g.positive("tilt_limit", p.tilt_limit);
     if (p.tilt_limit > M_PI / 2) g.fail("tilt_limit", "must be at most pi/2 rad");
     p.d_filter_tau = g.non_negative("d_filter_tau", p.d_filter_tau);

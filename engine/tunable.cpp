@@ -57,6 +57,7 @@ const std::vector<FieldSpec>& field_specs() {
       number("gains.ki", Scope::controller, 3, 0.0, 1000.0, "N/(m s)"),
       number("gains.kd", Scope::controller, 3, 0.0, 1000.0, "N/(m/s)"),
       number("gains.i_limit", Scope::controller, 1, 0.0, 1000.0, "N"),
+      number("gains.i_zone", Scope::controller, 1, 0.0, 1000.0, "m", true),
       number("gains.tilt_limit", Scope::controller, 1, 0.0, M_PI / 2, "rad", true),
       toggle("gains.anti_windup"),
       number("gains.k_R", Scope::controller, 3, 0.0, 100.0, "N m/rad"),
@@ -119,6 +120,7 @@ std::string apply_controller_field(ctrl::ControllerConfig& config, std::string_v
   else if (field == "gains.ki") c.position.ki = v;
   else if (field == "gains.kd") c.position.kd = v;
   else if (field == "gains.i_limit") c.position.i_limit = v[0];
+  else if (field == "gains.i_zone") c.position.i_zone = v[0];
   else if (field == "gains.tilt_limit") c.position.tilt_limit = v[0];
   else if (field == "gains.anti_windup") c.position.anti_windup = v[0] != 0.0;
   else if (field == "gains.k_R") c.attitude_gains.k_R = v;
@@ -138,6 +140,7 @@ FieldValue controller_field(const ctrl::ControllerConfig& c, std::string_view fi
   if (field == "gains.ki") return numbers(c.position.ki);
   if (field == "gains.kd") return numbers(c.position.kd);
   if (field == "gains.i_limit") return {{c.position.i_limit}, {}};
+  if (field == "gains.i_zone") return {{std::min(c.position.i_zone, 1000.0)}, {}};
   if (field == "gains.tilt_limit") return {{c.position.tilt_limit}, {}};
   if (field == "gains.anti_windup") return {{c.position.anti_windup ? 1.0 : 0.0}, {}};
   if (field == "gains.k_R") return numbers(c.attitude_gains.k_R);

@@ -302,6 +302,7 @@ void Panel::controller_section(std::size_t f) {
     field("kd (N/(m/s))", "gains.kd", controller_field(c, "gains.kd"), 0.0f, span(m.position.kd));
     field("i_limit (N)", "gains.i_limit", controller_field(c, "gains.i_limit"), 0.0f,
           static_cast<float>(std::max(1e-3, 4.0 * m.position.i_limit)));
+    field("i_zone (m): integrate within", "gains.i_zone", controller_field(c, "gains.i_zone"), 0.01f, 2.0f, true);
     field("tilt_limit (rad)", "gains.tilt_limit", controller_field(c, "gains.tilt_limit"), 0.05f, static_cast<float>(M_PI / 2));
     bool aw = c.position.anti_windup;
     if (ImGui::Checkbox("anti-windup", &aw)) set("gains.anti_windup", numbers({aw ? 1.0 : 0.0}));

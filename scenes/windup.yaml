@@ -10,13 +10,13 @@ drones:
     model: seed_quad
     position: [0, -1, 0.05]
     target: [0, -1, 1.05]
-    controller: {type: cascaded, gains: {ki: [1.5, 1.5, 3.0], i_limit: 30, anti_windup: true}}
+    controller: {type: cascaded, gains: {ki: [1.5, 1.5, 3.0], i_limit: 30, i_zone: 1000, anti_windup: true}}
     color: [0.2, 0.7, 0.3]
   - name: no_anti_windup
     model: seed_quad
     position: [0, 1, 0.05]
     target: [0, 1, 1.05]
-    controller: {type: cascaded, gains: {ki: [1.5, 1.5, 3.0], i_limit: 30, anti_windup: false}}
+    controller: {type: cascaded, gains: {ki: [1.5, 1.5, 3.0], i_limit: 30, i_zone: 1000, anti_windup: false}}
     color: [0.85, 0.25, 0.2]
 events:
   - {t: 0.0, drone: anti_windup, push: {force: [0, 0, -40], duration: 6.0}}

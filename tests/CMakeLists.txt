@@ -23,6 +23,7 @@ add_dependencies(test_cli dronesim)
 dronesim_test(test_lqr SOURCES test_lqr.cpp LIBS dronesim_controllers)
 dronesim_test(test_tuning SOURCES test_tuning.cpp LIBS dronesim_engine)
 dronesim_test(test_session SOURCES test_session.cpp LIBS dronesim_engine)
+dronesim_test(test_flight_quality SOURCES test_flight_quality.cpp LIBS dronesim_engine)
 dronesim_test(test_camera SOURCES test_camera.cpp LIBS dronesim_render)
 dronesim_test(test_interaction SOURCES test_interaction.cpp LIBS dronesim_interaction)
 

@@ -344,7 +344,7 @@ drones:
   - {name: off, model: seed_quad, position: [3, 0, 0.12], ground_effect: false}
 )"));
   World w(s, 0);
-  for (int k = 0; k < 6000; ++k) w.step();
+  for (int k = 0; k < 12000; ++k) w.step();  // 12 s: the integrator takes up the 4.5 % extra thrust
   // THEN both hold the height, the first on slower rotors: gain 1/(1 - (0.1/0.48)^2) = 1.0454
   // means a speed ratio of 1/sqrt(1.0454) = 0.978
   const double gain = Quadrotor::ground_effect_gain(0.1, 0.12);

@@ -32,18 +32,22 @@ prop_radius: 0.0231  # m (gym-pybullet-drones 2.31348e-2): rendering and ground 
 # radius 23 mm as a thin rod, m (2R)^2 / 12 = 5.3e-8, plus the 7 mm coreless motor's ~1 g rotor
 # (a 3 mm cylinder, 4.5e-9).
 rotor_inertia: 5.8e-8   # kg*m^2
-# RotorPy's SE(3) gains are per unit mass / inertia: kp_pos (6.5, 6.5, 15), kd_pos (4, 4, 9),
-# kp_att 544, kd_att 46.64. Here they are multiplied by m and J (N/m, N*m/rad); see README.
+# Attitude: RotorPy's SE(3) gains, per unit inertia (kp_att 544, kd_att 46.64), times its J.
+# Position: found by the sweep of tools/tune.py against the flight targets (README, "Default
+# tuning"): omega_n = sqrt(kp/m) = 4 rad/s in x, y, with the integrator fed the error clamped to
+# 3 cm (i_zone). Higher kd (0.19) is worse, not better: with the 72 ms motor lag it nears a
+# limit cycle (push recovery 2.8 cm instead of 1.0).
 controller:
   type: cascaded
   rate_hz: 500
   position_rate_hz: 250
   attitude: geometric
   gains:
-    kp: [0.195, 0.195, 0.45]
-    ki: [0.03, 0.03, 0.09]
-    kd: [0.12, 0.12, 0.27]
+    kp: [0.43, 0.43, 0.5]
+    ki: [0.15, 0.15, 0.3]
+    kd: [0.16, 0.16, 0.24]
     i_limit: 0.1
+    i_zone: 0.03
     tilt_limit: 0.6
     k_R: [7.78e-3, 7.78e-3, 7.86e-3]
     k_w: [6.67e-4, 6.67e-4, 1.35e-3]

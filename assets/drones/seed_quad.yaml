@@ -38,9 +38,10 @@ controller:
   attitude: geometric
   gains:
     kp: [12.0, 12.0, 12.0]    # N/m
-    ki: [1.5, 1.5, 8.0]       # N/(m*s)
+    ki: [1.5, 1.5, 4.0]       # N/(m*s)
     kd: [6.0, 6.0, 6.0]       # N/(m/s)
     i_limit: 4.0              # N
+    i_zone: 0.03              # m: the integrator sees the error clamped to 3 cm (no tail after a step)
     tilt_limit: 0.6           # rad
     k_R: [2.25, 2.25, 1.15]   # N*m/rad
     k_w: [0.24, 0.24, 0.23]   # N*m/(rad/s)
