@@ -119,11 +119,12 @@ void BM_RawBullet(benchmark::State& state) {
 
 /// Full over floor, timed in alternating slices of 10 steps each so that the machine's drifts
 /// in speed (shared, noisy hosts) fall on both alike.
-void BM_FullOverRaw(benchmark::State& state) {
+void full_over_raw(benchmark::State& state, bool downwash) {
   const int n = static_cast<int>(state.range(0));
   RawWorld raw(n);
   Scene s = swarm(n, 1000, 500, 250);
   s.world.wind.velocity = {1.0, 0.0, 0.0};
+  s.world.downwash.enabled = downwash;
   World full(s, 0);
   double t_raw = 0.0, t_full = 0.0;
   using clock = std::chrono::steady_clock;
@@ -141,6 +142,10 @@ void BM_FullOverRaw(benchmark::State& state) {
   state.counters["full_us"] = 1e6 * t_full / drone_steps;
   state.counters["ratio"] = t_full / t_raw;
 }
+
+void BM_FullOverRaw(benchmark::State& state) { full_over_raw(state, false); }
+/// The same with downwash between the drones (its grid is searched for every drone, every step).
+void BM_FullOverRawDownwash(benchmark::State& state) { full_over_raw(state, true); }
 
 /// The full simulator: rotors, motor lag, drag, wind, cascaded control at its rates.
 void full_sim(benchmark::State& state, double physics_hz, double control_hz, double position_hz, bool telemetry) {
@@ -232,6 +237,7 @@ class TableReporter : public benchmark::ConsoleReporter {
 
 BENCHMARK(BM_RawBullet)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullOverRaw)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FullOverRawDownwash)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Full)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullTelemetry)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullGymRates)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -267,6 +273,11 @@ int main(int argc, char** argv) {
     std::printf("| %d | %s | %s | %s | %s | %s | %s |\n", n_drones, cell(pair.raw_us, "%.3f").c_str(),
                 cell(pair.full_us, "%.3f").c_str(), cell(pair.ratio, "%.2f").c_str(), cell(full.rtf, "%.1f").c_str(),
                 cell(tel.us, "%.3f").c_str(), cell(gym.rtf, "%.0f").c_str());
+  }
+  for (int n_drones : {100, 1000}) {
+    const std::string a = "/" + std::to_string(n_drones) + "/real_time";
+    std::printf("\nFull / raw with downwash, %d drones: %.2f (without: %.2f)", n_drones,
+                at("BM_FullOverRawDownwash" + a).ratio, at("BM_FullOverRaw" + a).ratio);
   }
   std::printf("\nScene loading, 1000 drones: %.1f ms\n", at("BM_LoadScene1000/real_time").ms);
   std::printf("Off-screen rendering 640x480: ");

@@ -5,6 +5,7 @@ add_library(dronesim_engine
   parallel.cpp
   telemetry.cpp
   session.cpp
+  downwash.cpp
   tunable.cpp
   snapshot.cpp
   runner.cpp

@@ -140,7 +140,7 @@ Scene load_scene(const std::string& path) {
   s.seed = static_cast<std::uint64_t>(top.non_negative("seed", 0.0));
 
   if (top.has("world")) {
-    const YamlMap w = top.map("world", {"physics_hz", "gravity", "ground", "wind", "log_hz", "crash_speed"});
+    const YamlMap w = top.map("world", {"physics_hz", "gravity", "ground", "wind", "log_hz", "crash_speed", "downwash"});
     s.world.physics_hz = w.positive("physics_hz", s.world.physics_hz);
     s.world.gravity = w.non_negative("gravity", s.world.gravity);
     s.world.ground = w.boolean("ground", s.world.ground);
@@ -149,6 +149,15 @@ Scene load_scene(const std::string& path) {
       w.fail("log_hz", "must divide physics_hz (" + std::to_string(s.world.physics_hz) + ") evenly");
     }
     s.world.crash_speed = w.positive("crash_speed", s.world.crash_speed);
+    if (w.has("downwash")) {
+      const YamlMap dw = w.map("downwash", {"enabled", "coefficients", "max_height"});
+      DownwashDesc& d = s.world.downwash;
+      d.enabled = dw.boolean("enabled", true);
+      d.coefficients = dw.vec3("coefficients", d.coefficients);
+      if (d.coefficients[0] < 0.0) dw.fail("coefficients", "k1 (the force scale, N) must not be negative");
+      d.max_height = dw.positive("max_height", d.max_height);
+      if (d.max_height > 100.0) dw.fail("max_height", "must be at most 100 m");
+    }
     if (w.has("wind")) {
       const YamlMap wind = w.map("wind", {"velocity", "turbulence", "turbulence_tau"});
       s.world.wind.velocity = wind.vec3("velocity", s.world.wind.velocity);

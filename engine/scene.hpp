@@ -10,6 +10,7 @@
 
 #include "drones/model.hpp"
 #include "drones/quadrotor.hpp"
+#include "engine/downwash.hpp"
 #include "engine/input.hpp"
 
 namespace dronesim {
@@ -27,6 +28,7 @@ struct WorldDesc {
   WindDesc wind;
   double log_hz = 100.0;       ///< telemetry rate, Hz (an integer divisor of physics_hz)
   double crash_speed = 3.0;    ///< ground impact speed above which a drone counts as crashed, m/s
+  DownwashDesc downwash;       ///< wakes of drones above (off by default)
 };
 
 struct DroneDesc {

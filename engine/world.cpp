@@ -39,6 +39,7 @@ World::World(const Scene& scene, std::uint64_t seed)
   unsigned threads = 1;
   if (const char* env = std::getenv("DRONESIM_THREADS")) threads = static_cast<unsigned>(std::max(1, std::atoi(env)));
   if (threads > 1 && drones_.size() >= kParallelFrom) pool_ = std::make_unique<ParallelFor>(threads);
+  if (scene.world.downwash.enabled) downwash_ = std::make_unique<Downwash>(scene.world.downwash);
 }
 
 World::~World() { tear_down(); }
@@ -261,6 +262,8 @@ void World::step() {
     drones_[i].in_world = false;
   }
 
+  if (downwash_) apply_downwash();
+
   // maxSubSteps = 0: exactly one step of dt_, no interpolation, forces cleared afterwards.
   dynamics_->stepSimulation(dt_, 0);
   for (DroneRuntime& d : drones_) {
@@ -269,6 +272,28 @@ void World::step() {
   ++tick_;
   check_contacts();
   advance_waypoints();
+}
+
+void World::apply_downwash() {
+  const double g = scene_->world.gravity;
+  wakes_.resize(drones_.size());
+  for (std::size_t i = 0; i < drones_.size(); ++i) {
+    const DroneRuntime& d = drones_[i];
+    const QuadrotorModel& m = d.quad->model();
+    WakeSource& w = wakes_[i];
+    w.p_W = to_eigen(d.quad->body().getWorldTransform().getOrigin());
+    w.prop_radius = m.prop_radius;
+    const Eigen::Vector4d& s = d.quad->mean_rotor_speeds();
+    w.thrust = m.c_f * s.cwiseAbs2().sum();
+    w.hover_thrust = std::max(1e-9, m.mass * g);
+    w.active = d.in_world && !d.crashed;
+  }
+  downwash_->forces(wakes_, downwash_forces_);
+  for (std::size_t i = 0; i < drones_.size(); ++i) {
+    if (drones_[i].in_world && downwash_forces_[i].z() != 0.0) {
+      drones_[i].quad->body().applyCentralForce(to_bt(downwash_forces_[i]));
+    }
+  }
 }
 
 void World::check_contacts() {

@@ -25,6 +25,7 @@
 
 #include "controllers/controller.hpp"
 #include "drones/quadrotor.hpp"
+#include "engine/downwash.hpp"
 #include "engine/parallel.hpp"
 #include "engine/scene.hpp"
 
@@ -105,6 +106,7 @@ class World {
   void advance_waypoints();
   void update_wind();
   void check_contacts();
+  void apply_downwash();
   void mark_crashed(DroneRuntime& d, const std::string& why);
   /// Steps 2-3 for one drone; returns false when its state diverged (to be removed).
   bool advance(std::size_t i);
@@ -135,6 +137,9 @@ class World {
   std::vector<Eigen::Vector3d> v_before_;   ///< velocities before the step, for impact speeds
   std::vector<char> diverged_;              ///< per drone, set by advance()
   std::unique_ptr<ParallelFor> pool_;       ///< worker threads, for large swarms only
+  std::unique_ptr<Downwash> downwash_;      ///< wakes between drones (world option)
+  std::vector<WakeSource> wakes_;           ///< per drone, rebuilt each step
+  std::vector<Eigen::Vector3d> downwash_forces_;
 };
 
 }  // namespace dronesim
