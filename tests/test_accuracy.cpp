@@ -1,7 +1,7 @@
 // Accuracy of Bullet's first-order step, measured against references written apart from the
-// simulator: a closed form for a hovering drone coasting against linear drag, and an RK4
+// simulator: a closed form for a hovering drone coasting against linear drag, an RK4
 // integration of Euler's equations (tests/support.hpp) for a torque-free tumble with unequal
-// inertia. The error must shrink in proportion to the step (first order: halving the step
+// inertia, and an RK4 reference flight of a closed-loop flip with the same controller. The error must shrink in proportion to the step (first order: halving the step
 // halves it); the figures printed here are README's accuracy table.
 #include <gtest/gtest.h>
 
@@ -116,4 +116,125 @@ TEST(Accuracy, TorqueFreeTumbleConvergesAtFirstOrder) {
   EXPECT_LT(err[1], 5.0);  // README: a few degrees after 10 s at 1 kHz
   expect_first_order(err, "tumble attitude");
   expect_first_order(energy_loss, "tumble energy");
+}
+
+namespace {
+
+/// A reference flight written apart from the simulator: Newton-Euler rigid body (p, v, q, w) by
+/// RK4 at 0.05 ms, the rotor model (thrust c_f w^2 along body z at each rotor, reaction torques
+/// s_i c_d w^2, linear drag), the motors' exact first-order response to each held command, and
+/// the same controller and mixer at their own rates (zero-order hold), no ground.
+struct ReferenceFlight {
+  const QuadrotorModel& m;
+  std::unique_ptr<ctrl::Controller> controller;
+  Mixer mixer;
+  ctrl::State x;
+  Eigen::Vector4d w;     // rotor speeds, rad/s
+  double g;
+
+  ReferenceFlight(const QuadrotorModel& model, const ctrl::State& x0, double gravity)
+      : m(model), controller(ctrl::make_controller(model.controller, model.vehicle(gravity))), mixer(model.mixer()),
+        x(x0), w(Eigen::Vector4d::Constant(model.hover_speed(gravity))), g(gravity) {}
+
+  using Vec13 = Eigen::Matrix<double, 13, 1>;
+  Vec13 deriv(const Vec13& s, const Eigen::Vector4d& speeds) const {
+    const Eigen::Quaterniond q(s[6], s[7], s[8], s[9]);
+    const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+    const Eigen::Vector3d v = s.segment<3>(3), w_B = s.tail<3>();
+    Eigen::Vector3d f_B = Eigen::Vector3d::Zero(), tau_B = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 4; ++i) {
+      const double u = speeds[i] * std::abs(speeds[i]);
+      const Eigen::Vector3d thrust(0.0, 0.0, m.c_f * u);
+      f_B += thrust;
+      tau_B += Eigen::Vector3d(m.rotor_positions.col(i)).cross(thrust) + Eigen::Vector3d(0, 0, m.spins[i] * m.c_d * u);
+    }
+    f_B -= m.drag_linear.cwiseProduct(R.transpose() * v);
+    const Eigen::Matrix3d J = m.inertia.asDiagonal();
+    const Eigen::Quaterniond qd = q * Eigen::Quaterniond(0.0, w_B.x(), w_B.y(), w_B.z());
+    Vec13 d;
+    d.head<3>() = v;
+    d.segment<3>(3) = R * f_B / m.mass - Eigen::Vector3d(0, 0, g);
+    d.segment<4>(6) << 0.5 * qd.w(), 0.5 * qd.x(), 0.5 * qd.y(), 0.5 * qd.z();
+    d.tail<3>() = J.inverse() * (tau_B - w_B.cross(J * w_B));
+    return d;
+  }
+
+  void fly(const ctrl::Setpoint& sp, double seconds) {
+    const double h = 5e-5, control_dt = 1.0 / m.controller.rate_hz;
+    const int sub = static_cast<int>(std::lround(control_dt / h));
+    Vec13 s;
+    s << x.p_W, x.v_W, x.q_WB.w(), x.q_WB.x(), x.q_WB.y(), x.q_WB.z(), x.w_B;
+    const long periods = std::lround(seconds / control_dt);
+    for (long k = 0; k < periods; ++k) {
+      x.p_W = s.head<3>();
+      x.v_W = s.segment<3>(3);
+      x.q_WB = Eigen::Quaterniond(s[6], s[7], s[8], s[9]).normalized();
+      x.w_B = s.tail<3>();
+      const Allocation a = mixer.allocate(controller->update(x, sp).as_vector());
+      controller->report_saturation(a.saturated);
+      const Eigen::Vector4d c = a.w_cmd.cwiseMax(m.w_min).cwiseMin(m.w_max), w0 = w;
+      const auto speeds = [&](double t) { return Eigen::Vector4d(c + (w0 - c) * std::exp(-t / m.motor_tau)); };
+      for (int j = 0; j < sub; ++j) {
+        const double t = j * h;
+        const Vec13 k1 = deriv(s, speeds(t));
+        const Vec13 k2 = deriv(s + 0.5 * h * k1, speeds(t + 0.5 * h));
+        const Vec13 k3 = deriv(s + 0.5 * h * k2, speeds(t + 0.5 * h));
+        const Vec13 k4 = deriv(s + h * k3, speeds(t + h));
+        s += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+        s.segment<4>(6).normalize();
+      }
+      w = speeds(control_dt);
+    }
+    x.p_W = s.head<3>();
+    x.q_WB = Eigen::Quaterniond(s[6], s[7], s[8], s[9]).normalized();
+  }
+};
+
+}  // namespace
+
+TEST(Accuracy, ClosedLoopFlipAgainstAReferenceFlight) {
+  // GIVEN a seed_quad flipped 120 degrees about x, 100 m up, hovering rotors, its own controller
+  auto m = seed_model();
+  m->ground_effect = false;
+  m->rotor_inertia = 0.0;
+  m->drag_rotor.setZero();
+  ctrl::State x0;
+  x0.p_W = Eigen::Vector3d(0, 0, 100);
+  x0.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(120.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()));
+  ctrl::Setpoint sp;
+  sp.p_W = x0.p_W;
+  const double T = 0.6;  // mid-manoeuvre: later the feedback hides the differences
+  ReferenceFlight ref(*m, x0, 9.81);
+  ref.fly(sp, T);
+  // WHEN the simulator flies it at 500 Hz .. 4 kHz (controller at 500 Hz throughout)
+  double err_p[4], err_q[4];
+  std::printf("closed-loop 120-degree flip, 0.6 s (position error mm, attitude error deg):");
+  for (int k = 0; k < 4; ++k) {
+    test::TempDir dir("flipacc");
+    Scene s;
+    s.name = "flip";
+    s.world.physics_hz = kRates[k];
+    s.world.ground = false;
+    DroneDesc d;
+    d.name = "d";
+    d.model = m;
+    d.init.p_W = x0.p_W;
+    d.init.q_WB = x0.q_WB;
+    d.target = sp.p_W;
+    d.controller = m->controller;
+    s.drones.push_back(d);
+    World w(s, 0);
+    const long ticks = std::lround(T * kRates[k]);
+    for (long t = 0; t < ticks; ++t) w.step();
+    const ctrl::State got = w.drone(0).quad->state();
+    err_p[k] = (got.p_W - ref.x.p_W).norm();
+    err_q[k] = got.q_WB.angularDistance(ref.x.q_WB) * 180.0 / M_PI;
+    std::printf(" %g Hz %.3g / %.3g", kRates[k], 1e3 * err_p[k], err_q[k]);
+  }
+  std::printf("\n");
+  // THEN the simulator agrees with the reference, at first order in the step
+  EXPECT_LT(err_p[1], 5e-3);  // README: 4.2 mm and 0.28 degrees at 1 kHz
+  EXPECT_LT(err_q[1], 0.3);
+  expect_first_order(err_p, "flip position");
+  expect_first_order(err_q, "flip attitude");
 }

@@ -66,5 +66,5 @@ TEST_P(FlightQuality, PushWorthThreeMetresPerSecondIsRecovered) {
 }
 
 INSTANTIATE_TEST_SUITE_P(DefaultGains, FlightQuality,
-                         ::testing::Values(Case{"seed_quad", 1.0, 2.5}, Case{"crazyflie", 0.027, 2.0}),
+                         ::testing::Values(Case{"seed_quad", 1.0, 2.5}, Case{"crazyflie", 0.027, 2.0}, Case{"lee2010", 4.34, 2.5}),
                          [](const auto& param_info) { return param_info.param.model; });
