@@ -91,7 +91,9 @@ TEST(Window, RunsUnderXvfbAndItsScreenshotIsNotBlank) {
   ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
   test::TempDir dir("window");
   const std::string shot = dir.str() + "/window.png";
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x800x24' " + std::string(DRONESIM_BINARY) +
+  // Own display numbers per test (-n), so that two xvfb-runs started at once by ctest -j do not
+  // race for the same one; timeout: a window that never comes up fails instead of hanging.
+  const std::string cmd = "timeout 300 xvfb-run -a -n 91 -s '-screen 0 1280x800x24' " + std::string(DRONESIM_BINARY) +
                           " gui --max-frames 200 --screenshot " + shot + " > " + dir.str() + "/log.txt 2>&1";
   ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
   const Image img = read_png(shot);
@@ -107,7 +109,7 @@ TEST(Window, SessionRecordedWithSyntheticInputReplaysIdentically) {
   test::TempDir dir("record");
   const std::string scene = test::source_path("scenes/click_demo.yaml");
   const std::string rec = dir.str() + "/session.jsonl";
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1280x800x24' " + test::source_path("tests/gui_session.sh") + " " +
+  const std::string cmd = "timeout 300 xvfb-run -a -n 95 -s '-screen 0 1280x800x24' " + test::source_path("tests/gui_session.sh") + " " +
                           DRONESIM_BINARY + " " + scene + " " + rec + " " + dir.str() + "/live > " + dir.str() +
                           "/log.txt 2>&1";
   ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
