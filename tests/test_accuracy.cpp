@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "engine/world.hpp"
+#include "bare_world.hpp"
 #include "support.hpp"
 
 using namespace dronesim;
@@ -20,30 +21,7 @@ std::shared_ptr<QuadrotorModel> seed_model() {
 }
 
 /// One free quadrotor in a Bullet world with no ground; the rotors hold their speed.
-struct Free {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  Airframe frame;
-  Quadrotor quad;
-  double dt;
-  Free(const QuadrotorModel& m, const InitialState& init, double g, double dt_) : frame(m), quad(m, frame, init, dt_), dt(dt_) {
-    world.setGravity(btVector3(0, 0, -g));
-    world.addRigidBody(&quad.body());
-  }
-  ~Free() { world.removeRigidBody(&quad.body()); }
-  void run(double seconds) {
-    const long n = std::lround(seconds / dt);
-    for (long k = 0; k < n; ++k) {
-      quad.update_motors();
-      quad.apply_forces(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-      world.stepSimulation(dt, 0);
-      quad.settle_attitude_sign();
-    }
-  }
-};
+using Free = test::BareWorld;
 
 const double kRates[] = {500.0, 1000.0, 2000.0, 4000.0};
 

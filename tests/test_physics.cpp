@@ -7,6 +7,7 @@
 
 #include "engine/runner.hpp"
 #include "engine/world.hpp"
+#include "bare_world.hpp"
 #include "support.hpp"
 
 using namespace dronesim;
@@ -29,28 +30,7 @@ DroneDesc drone(const std::string& name, std::shared_ptr<const QuadrotorModel> m
   return d;
 }
 
-/// A bare Bullet world with one quadrotor and no controller: rotor speeds are set by the test.
-struct BareWorld {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  Airframe frame;
-  Quadrotor quad;
-  double dt;
-  BareWorld(const QuadrotorModel& m, const InitialState& init, double g, double dt_)
-      : frame(m), quad(m, frame, init, dt_), dt(dt_) {
-    world.setGravity(btVector3(0, 0, -g));
-    world.addRigidBody(&quad.body());
-  }
-  ~BareWorld() { world.removeRigidBody(&quad.body()); }
-  void step() {
-    quad.update_motors();
-    quad.apply_forces(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-    world.stepSimulation(dt, 0);
-  }
-};
+using test::BareWorld;
 
 }  // namespace
 
