@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -42,19 +43,37 @@ struct FrameFlags {
 
 /// "WxH" within [lo, hi] on both sides, else a flag error.
 void parse_size(const std::string& text, int& w, int& h, int lo, const char* flag, int argc, char** argv) {
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < lo || h < lo || w > 8192 || h > 8192) {
+  // from_chars, not sscanf: an overflowing number is an error, not a wrapped one.
+  const char* end = text.data() + text.size();
+  const auto [x_end, ec1] = std::from_chars(text.data(), end, w);
+  const bool sep = ec1 == std::errc() && x_end != end && *x_end == 'x';
+  const auto [h_end, ec2] = sep ? std::from_chars(x_end + 1, end, h) : std::from_chars_result{x_end, std::errc::invalid_argument};
+  if (!sep || ec2 != std::errc() || h_end != end || w < lo || h < lo || w > 8192 || h > 8192) {
     flag_error(argc, argv, flag, "expected WxH between " + std::to_string(lo) + "x" + std::to_string(lo) +
                                      " and 8192x8192, e.g. 640x480");
   }
 }
 
-int run_command(const std::string& scene_file, std::optional<double> duration, std::optional<long long> seed,
-                std::string out_dir, const FrameFlags& ff, const std::string& replay, int argc, char** argv) {
+/// A seed flag: a whole number from 0 to 2^53, as in scene files.
+std::optional<std::uint64_t> parse_seed(const std::optional<std::string>& text, int argc, char** argv) {
+  if (!text) return std::nullopt;
+  std::uint64_t v = 0;
+  const char* end = text->data() + text->size();
+  const auto [ptr, ec] = std::from_chars(text->data(), end, v);
+  if (text->empty() || ec != std::errc() || ptr != end || v > (1ULL << 53)) {
+    flag_error(argc, argv, "--seed", "must be a whole number from 0 to 2^53");
+  }
+  return v;
+}
+
+int run_command(const std::string& scene_file, std::optional<double> duration, std::optional<std::uint64_t> seed,
+                std::optional<std::string> out_flag, const FrameFlags& ff, const std::string& replay, int argc,
+                char** argv) {
   if (duration && !(std::isfinite(*duration) && *duration > 0.0)) {
     flag_error(argc, argv, "--duration", "must be a positive number of seconds");
   }
-  if (seed && *seed < 0) flag_error(argc, argv, "--seed", "must not be negative");
+  if (out_flag && out_flag->empty()) flag_error(argc, argv, "--out", "must not be empty (leave it out for out/<scene name>)");
+  const std::string out_dir = out_flag.value_or("");
   if (!(std::isfinite(ff.fps) && ff.fps > 0.0)) flag_error(argc, argv, "--fps", "must be a positive number of frames per second");
   dronesim::RenderOptions render;
   parse_size(ff.size, render.width, render.height, 16, "--size", argc, argv);
@@ -63,9 +82,12 @@ int run_command(const std::string& scene_file, std::optional<double> duration, s
   }
   if (!ff.video.empty() && !ff.video.ends_with(".mp4")) flag_error(argc, argv, "--video", "expected a file name ending in .mp4");
   const dronesim::Scene scene = dronesim::load_scene(scene_file);
+  if (duration && *duration * scene.world.physics_hz > dronesim::kMaxTicks) {
+    flag_error(argc, argv, "--duration", "longer than the limit of 1e12 physics ticks");
+  }
   dronesim::RunOptions opt;
   opt.duration = duration;
-  if (seed) opt.seed = static_cast<std::uint64_t>(*seed);
+  opt.seed = seed;
   opt.out_dir = out_dir.empty() ? "out/" + scene.name : out_dir;
   opt.progress = isatty(STDERR_FILENO) != 0;
   long end_tick = -1;
@@ -174,9 +196,10 @@ int main(int argc, char** argv) {
   CLI::App app{"dronesim: rigid-body quadrotors in a Bullet world, each with its own controller"};
   app.require_subcommand(1);
 
-  std::string scene_file, out_dir;
+  std::string scene_file;
+  std::optional<std::string> out_dir;
   std::optional<double> duration;
-  std::optional<long long> seed;
+  std::optional<std::string> seed;
   CLI::App* run = app.add_subcommand("run", "run a scene headless; write telemetry.csv and summary.json");
   run->add_option("scene", scene_file, "scene file (YAML)")->required();
   run->add_option("--duration", duration, "simulated seconds (default: the scene's)");
@@ -193,7 +216,7 @@ int main(int argc, char** argv) {
 
   std::string gui_scene, gui_size = "1280x800";
   dronesim::GuiOptions gui_opt;
-  std::optional<long long> gui_seed;
+  std::optional<std::string> gui_seed;
   CLI::App* gui = app.add_subcommand("gui", "open the interactive window (default scene: scenes/click_demo.yaml)");
   gui->add_option("scene", gui_scene, "scene file (YAML)");
   gui->add_option("--size", gui_size, "window size WxH (default 1280x800)");
@@ -236,12 +259,11 @@ int main(int argc, char** argv) {
       if (gui_opt.max_frames == 0 || gui_opt.max_frames < -1) flag_error(argc, argv, "--max-frames", "must be a positive number of frames");
       if (!gui_opt.screenshot.empty() && gui_opt.max_frames < 0) flag_error(argc, argv, "--screenshot", "needs --max-frames N");
       if (!(gui_opt.speed >= 0.1 && gui_opt.speed <= 10.0)) flag_error(argc, argv, "--speed", "must be between 0.1 and 10");
-      if (gui_seed && *gui_seed < 0) flag_error(argc, argv, "--seed", "must not be negative");
-      if (gui_seed) gui_opt.seed = static_cast<std::uint64_t>(*gui_seed);
+      gui_opt.seed = parse_seed(gui_seed, argc, argv);
       const dronesim::Scene scene = dronesim::load_scene(gui_scene);
       return dronesim::run_window(scene, gui_opt);
     }
-    if (*run) return run_command(scene_file, duration, seed, out_dir, frame_flags, replay, argc, argv);
+    if (*run) return run_command(scene_file, duration, parse_seed(seed, argc, argv), out_dir, frame_flags, replay, argc, argv);
     if (*tune) return tune_command(scene_file, tune_drone, tune_axis, as_json, argc, argv);
     if (*analyze) return analyze_command(analyze_input, q_weights, r_weights, as_json, argc, argv);
   } catch (const dronesim::InputError& e) {

@@ -3,15 +3,39 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace dronesim {
 namespace {
 
+/// User text echoed in a message stays on one line: control characters (newline, CR, NUL, ...)
+/// are written as escapes.
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (c == '\t') out += "\\t";
+    else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::string format_error(const std::string& file, int line, int col, const std::string& field,
                          const std::string& what) {
-  return file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + field + ": " + what;
+  return escaped(file) + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + escaped(field) + ": " +
+         escaped(what);
 }
 
 }  // namespace
@@ -20,13 +44,29 @@ InputError::InputError(const std::string& file, int line, int col, const std::st
     : std::runtime_error(format_error(file, line, col, field, what)), field_(field), line_(line) {}
 
 YAML::Node load_yaml_file(const std::string& path) {
+  // Refused before reading: a device or pipe (/dev/zero reads forever) and oversized files.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw InputError(path, 1, 1, "file", "not a regular file");
+  }
+  if (!ec && std::filesystem::exists(status) && std::filesystem::file_size(path, ec) > kMaxInputBytes) {
+    throw InputError(path, 1, 1, "file", "larger than the " + std::to_string(kMaxInputBytes >> 20) + " MiB limit for input files");
+  }
   std::ifstream in(path);
   if (!in) throw InputError(path, 1, 1, "file", std::string("cannot read: ") + std::strerror(errno));
   std::stringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(path, 1, 1, "file", "cannot read");
   try {
-    YAML::Node root = YAML::Load(text.str());
+    // One document only: a second one (or text after "...") is not silently dropped.
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text.str());
+    if (docs.size() > 1) {
+      const YAML::Mark m = docs[1].Mark();
+      throw InputError(path, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, "document",
+                       "a second YAML document; a file holds one");
+    }
+    YAML::Node root = docs.empty() ? YAML::Node() : docs[0];
     if (!root.IsMap()) {
       const int line = root.Mark().line >= 0 ? root.Mark().line + 1 : 1;
       const int col = root.Mark().column >= 0 ? root.Mark().column + 1 : 1;
@@ -42,8 +82,11 @@ YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path,
                  std::initializer_list<std::string_view> keys)
     : node_(node), file_(std::move(file)), path_(std::move(path)) {
   if (!node_.IsMap()) fail_at(node_, path_.empty() ? "document" : path_, "expected a mapping");
+  std::vector<std::string> seen;
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) fail_at(kv.first, field(key), "duplicate key");
+    seen.push_back(key);
     bool known = false;
     for (std::string_view k : keys) known = known || k == key;
     if (!known) {
@@ -78,6 +121,8 @@ YAML::Node YamlMap::required(std::string_view key) const {
 
 double YamlMap::number_at(const YAML::Node& n, const std::string& field_name) const {
   if (!n.IsScalar()) fail_at(n, field_name, "expected a number");
+  // yaml-cpp tags a quoted scalar "!": "10" is a string, not a number.
+  if (n.Tag() == "!") fail_at(n, field_name, "expected a number, got the quoted string '" + n.Scalar() + "'");
   double v = 0.0;
   try {
     v = n.as<double>();

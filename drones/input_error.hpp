@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <stdexcept>
@@ -24,7 +25,11 @@ class InputError : public std::runtime_error {
   int line_;
 };
 
-/// Loads a YAML file; unreadable files and syntax errors become InputError.
+/// Input files (scenes, models, linear systems, recordings) larger than this are refused.
+inline constexpr std::uintmax_t kMaxInputBytes = 16u << 20;
+
+/// Loads a YAML file (one document, a regular file within kMaxInputBytes); unreadable files,
+/// syntax errors, duplicate keys and second documents become InputError.
 YAML::Node load_yaml_file(const std::string& path);
 
 /// A YAML mapping read with checks: every key must be known; every value the right type,

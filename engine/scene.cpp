@@ -45,6 +45,15 @@ std::string find_model_file(const std::string& model, const std::string& scene_f
 
 namespace {
 
+constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: every whole number up to it is exact in a double
+
+bool has_control(const std::string& s) {
+  for (const char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return true;
+  }
+  return false;
+}
+
 Eigen::Quaterniond read_attitude(const YamlMap& d) {
   if (d.has("orientation") && d.has("rpy")) d.fail("rpy", "give either orientation or rpy, not both");
   if (d.has("orientation")) {
@@ -136,12 +145,19 @@ Scene load_scene(const std::string& path) {
   Scene s;
   s.file = path;
   s.name = top.string("name", fs::path(path).stem().string());
+  // The name is also the default output folder out/NAME: a plain file name only.
+  if (s.name == "." || s.name == ".." || s.name.find_first_of("/\\") != std::string::npos || has_control(s.name)) {
+    top.fail("name", "must be a plain file name (no '/', no control characters, not '.' or '..')");
+  }
   s.duration = top.positive("duration", 10.0);
-  s.seed = static_cast<std::uint64_t>(top.non_negative("seed", 0.0));
+  const double seed = top.non_negative("seed", 0.0);
+  if (seed != std::floor(seed) || seed > kMaxSeed) top.fail("seed", "must be a whole number from 0 to 2^53");
+  s.seed = static_cast<std::uint64_t>(seed);
 
   if (top.has("world")) {
     const YamlMap w = top.map("world", {"physics_hz", "gravity", "ground", "wind", "log_hz", "crash_speed", "downwash"});
     s.world.physics_hz = w.positive("physics_hz", s.world.physics_hz);
+    if (s.world.physics_hz > 1e6) w.fail("physics_hz", "must be at most 1e6 Hz");
     s.world.gravity = w.non_negative("gravity", s.world.gravity);
     s.world.ground = w.boolean("ground", s.world.ground);
     s.world.log_hz = w.positive("log_hz", s.world.log_hz);
@@ -166,6 +182,8 @@ Scene load_scene(const std::string& path) {
     }
   }
 
+  if (s.duration * s.world.physics_hz > kMaxTicks) top.fail("duration", "longer than the limit of 1e12 physics ticks");
+
   const YAML::Node drones = root["drones"];
   if (!drones) top.fail("drones", "required field is missing");
   if (!drones.IsSequence() || drones.size() == 0) top.fail("drones", "expected a non-empty list of drones");
@@ -178,7 +196,9 @@ Scene load_scene(const std::string& path) {
     DroneDesc dd;
     dd.name = d.string("name", "d" + std::to_string(i));
     if (!names.insert(dd.name).second) d.fail("name", "duplicate drone name '" + dd.name + "'");
-    if (dd.name.find_first_of(",\"\n") != std::string::npos) d.fail("name", "must not contain commas or quotes");
+    if (dd.name.find_first_of(",\"") != std::string::npos || has_control(dd.name)) {
+      d.fail("name", "must not contain commas, quotes or control characters");
+    }
 
     const std::string model = d.string("model");
     const std::string model_file = find_model_file(model, path);
@@ -224,6 +244,7 @@ Scene load_scene(const std::string& path) {
       const YamlMap e(events[i], path, "events[" + std::to_string(i) + "]",
                       {"t", "drone", "push", "target", "yaw", "click", "shift", "key", "set", "select"});
       const double t = e.non_negative("t");
+      if (t * s.world.physics_hz > kMaxTicks) e.fail("t", "later than the limit of 1e12 physics ticks");
       const long tick = std::lround(t * s.world.physics_hz);
       int kinds = 0;
       for (const char* k : {"push", "target", "click", "key", "set", "select"}) kinds += e.has(k) ? 1 : 0;
@@ -242,6 +263,7 @@ Scene load_scene(const std::string& path) {
           ev.kind = EventDesc::Kind::push;
           ev.force = p.vec3("force");
           ev.duration = p.positive("duration");
+          if (ev.duration * s.world.physics_hz > kMaxTicks) p.fail("duration", "longer than the limit of 1e12 physics ticks");
           if (e.has("yaw")) e.fail("yaw", "yaw belongs to a target event");
         } else {
           ev.kind = EventDesc::Kind::target;

@@ -83,6 +83,9 @@ struct Scene {
   int drone_index(const std::string& drone_name) const;  ///< -1 if absent
 };
 
+/// Runs longer than this many physics ticks are refused (float-to-integer conversions stay exact).
+inline constexpr double kMaxTicks = 1e12;
+
 /// Loads and validates a scene; throws InputError (FILE:LINE:COL: FIELD: message).
 Scene load_scene(const std::string& path);
 

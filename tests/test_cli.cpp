@@ -187,3 +187,71 @@ TEST(Cli, GuiFlagsAndReplayFilesAreCheckedLikeScenes) {
   EXPECT_EQ(r.err, rec + ":2:1: kind: unknown event kind 'teleport'\n");
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/o/telemetry.csv"));
 }
+
+namespace {
+
+struct Hostile {
+  const char* name;
+  std::string scene;      ///< scene text ("" = the default scene file)
+  std::string args;       ///< after `run SCENE`
+  std::string expect;     ///< in the one error line
+};
+
+class HostileInput : public ::testing::TestWithParam<Hostile> {};
+
+const std::string kGood = "name: hostile\nduration: 1\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n";
+
+}  // namespace
+
+TEST_P(HostileInput, OneLineExitTwoNothingWritten) {
+  const Hostile& h = GetParam();
+  dronesim::test::TempDir dir("hostile");
+  const std::string scene = h.scene.empty() ? dronesim::test::source_path("scenes/default.yaml") : dir.write("s.yaml", h.scene);
+  const Result r = run_cli("run " + scene + " --out " + dir.str() + "/o " + h.args, dir.str());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(h.expect), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/o")) << "something was written";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Loader, HostileInput,
+    ::testing::Values(
+        Hostile{"EventAtHugeTime", kGood + "events:\n  - {t: 1e300, drone: d0, target: [0, 0, 2]}\n", "", "events[0].t: later than the limit"},
+        Hostile{"HugePush", kGood + "events:\n  - {t: 0.5, drone: d0, push: {force: [1, 0, 0], duration: 1e300}}\n", "",
+                "push.duration: longer than the limit"},
+        Hostile{"HugeDuration", "duration: 1e300\n" + kGood.substr(kGood.find('\n') + 1).substr(12), "", "duration: longer than the limit"},
+        Hostile{"FractionalSeed", kGood + "seed: 1.5\n", "", "seed: must be a whole number"},
+        Hostile{"HugeSeed", kGood + "seed: 1e30\n", "", "seed: must be a whole number"},
+        Hostile{"DuplicateKey", kGood + "duration: 2\n", "", "duration: duplicate key"},
+        Hostile{"SecondDocument", kGood + "---\nname: other\n", "", "document: a second YAML document"},
+        Hostile{"QuotedNumber", "name: q\nduration: \"10\"\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
+                "duration: expected a number, got the quoted string '10'"},
+        Hostile{"NameWithNewline", "name: q\ndrones:\n  - {name: \"a\\nb\", model: seed_quad, position: [0, 0, 1]}\n", "",
+                "control characters"},
+        Hostile{"NameWithNul", "name: q\ndrones:\n  - {name: \"a\\0b\", model: seed_quad, position: [0, 0, 1]}\n", "",
+                "control characters"},
+        Hostile{"SceneNameEscapesOut", "name: ../../x\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
+                "name: must be a plain file name"},
+        Hostile{"EchoedKeyWithNewline", "name: q\n\"bad\\nkey\": 1\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
+                "bad\\nkey: unknown key"},
+        Hostile{"DurationFlagTooLong", "", "--duration 1e300", "--duration: longer than the limit"},
+        Hostile{"SeedFlagTooLarge", "", "--seed 99999999999999999999", "--seed: must be a whole number"},
+        Hostile{"SeedFlagNotANumber", "", "--seed 12abc", "--seed: must be a whole number"},
+        Hostile{"SizeFlagOverflow", "", "--frames x --size 4294967312x4294967312", "--size: expected WxH"},
+        Hostile{"SizeFlagJunk", "", "--frames x --size 64x64junk", "--size: expected WxH"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+TEST(Cli, DeviceAsSceneIsRefusedWithoutReading) {
+  dronesim::test::TempDir dir("devzero");
+  const Result r = run_cli("run /dev/zero --out " + dir.str() + "/o", dir.str());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "/dev/zero:1:1: file: not a regular file\n");
+}
+
+TEST(Cli, EmptyOutFlagIsRefused) {
+  dronesim::test::TempDir dir("emptyout");
+  const Result r = run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --out ''", dir.str());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--out: must not be empty"), std::string::npos) << r.err;
+}
