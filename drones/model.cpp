@@ -90,9 +90,14 @@ QuadrotorModel load_model(const std::string& path) {
   QuadrotorModel q;
   q.file = path;
   q.name = m.string("name", std::filesystem::path(path).stem().string());
+  // Plausibility bounds (scenes/README.md): far outside them a value cannot be meant.
   q.mass = m.positive("mass");
+  if (q.mass < 1e-3 || q.mass > 1e3) m.fail("mass", "must be between 1 g and 1000 kg");
   q.inertia = m.vec3("inertia");
   if ((q.inertia.array() <= 0.0).any()) m.fail("inertia", "principal moments must be positive");
+  if ((q.inertia.array() < 1e-9).any() || (q.inertia.array() > 1e3).any()) {
+    m.fail("inertia", "principal moments must be between 1e-9 and 1e3 kg*m^2");
+  }
   // A rigid body has Ixx + Iyy >= Izz (and cyclic); a flat body is the equality, hence the
   // rounding allowance only.
   const Eigen::Vector3d& I = q.inertia;
@@ -116,10 +121,24 @@ QuadrotorModel load_model(const std::string& path) {
   q.motor_tau = m.non_negative("motor_tau");
   q.w_min = m.non_negative("w_min", 0.0);
   q.w_max = m.positive("w_max");
+  if (q.w_max > 1e5) m.fail("w_max", "must be at most 1e5 rad/s (about 950 000 rpm)");
   if (q.w_max <= q.w_min) m.fail("w_max", "must exceed w_min");
   if (q.max_thrust() <= q.mass * 9.81) m.fail("w_max", "the rotors cannot lift the vehicle at full speed");
-  if (std::abs(q.mixer().matrix().determinant()) < 1e-300) {
-    m.fail("rotors", "rotor layout gives a singular mixer (no independent control of thrust and torques)");
+  {
+    // Relative, not absolute: Fbar's rows in their natural units (thrust per c_f, roll and pitch
+    // per c_f times the mean arm, yaw per c_d), then the condition number. Rotors at y = +-1e-9 m
+    // pass a determinant test but leave roll all but uncontrollable.
+    Eigen::Matrix4d F = q.mixer().matrix();
+    const double arm = std::max(q.arm_length(), 1e-12);
+    F.row(0) /= q.c_f;
+    F.row(1) /= q.c_f * arm;
+    F.row(2) /= q.c_f * arm;
+    F.row(3) /= q.c_d;
+    const Eigen::JacobiSVD<Eigen::Matrix4d> svd(F);
+    const Eigen::Vector4d sv = svd.singularValues();
+    if (!(sv[3] > 1e-6 * sv[0])) {
+      m.fail("rotors", "rotor layout gives a singular or nearly singular mixer (no independent control of thrust and torques)");
+    }
   }
   if (m.has("drag")) {
     const YamlMap d = m.map("drag", {"linear", "rotor"});

@@ -1,6 +1,7 @@
 #include "engine/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -52,6 +53,43 @@ bool has_control(const std::string& s) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return true;
   }
   return false;
+}
+
+/// Drones may not start inside one another: their collision boxes (taken level) must not
+/// overlap. Pairs come from a uniform grid of cells as wide as the largest box, so 10^4 drones
+/// are checked in linear time.
+void check_overlaps(const Scene& s, const YAML::Node& drones, const std::string& path) {
+  double cell = 1e-3;
+  for (const DroneDesc& d : s.drones) cell = std::max(cell, 2.0 * d.model->collision_half_extents.maxCoeff());
+  std::map<std::array<long long, 3>, std::vector<std::size_t>> grid;
+  const auto key = [&](const Eigen::Vector3d& p) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / cell)),
+                                    static_cast<long long>(std::floor(p.y() / cell)),
+                                    static_cast<long long>(std::floor(p.z() / cell))};
+  };
+  for (std::size_t i = 0; i < s.drones.size(); ++i) {
+    const DroneDesc& a = s.drones[i];
+    const auto k = key(a.init.p_W);
+    for (long long dx = -1; dx <= 1; ++dx) {
+      for (long long dy = -1; dy <= 1; ++dy) {
+        for (long long dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
+          if (it == grid.end()) continue;
+          for (std::size_t j : it->second) {
+            const DroneDesc& b = s.drones[j];
+            const Eigen::Vector3d gap = (a.init.p_W - b.init.p_W).cwiseAbs() -
+                                        (a.model->collision_half_extents + b.model->collision_half_extents);
+            if ((gap.array() < 0.0).all()) {
+              const YAML::Mark m = drones[i]["position"].Mark();
+              throw InputError(path, m.line + 1, m.column + 1, "drones[" + std::to_string(i) + "].position",
+                               "overlaps drone '" + b.name + "' (their collision boxes intersect)");
+            }
+          }
+        }
+      }
+    }
+    grid[k].push_back(i);
+  }
 }
 
 Eigen::Quaterniond read_attitude(const YamlMap& d) {
@@ -210,6 +248,7 @@ Scene load_scene(const std::string& path) {
     dd.model = it->second;
 
     dd.init.p_W = d.vec3("position");
+    if (s.world.ground && dd.init.p_W.z() < 0.0) d.fail("position", "below the ground (z < 0)");
     dd.init.q_WB = read_attitude(d);
     dd.init.v_W = d.vec3("velocity", Eigen::Vector3d::Zero());
     dd.init.w_B = d.vec3("angular_velocity", Eigen::Vector3d::Zero());
@@ -236,6 +275,8 @@ Scene load_scene(const std::string& path) {
     }
     s.drones.push_back(std::move(dd));
   }
+
+  check_overlaps(s, drones, path);
 
   if (top.has("events")) {
     const YAML::Node events = root["events"];

@@ -195,7 +195,25 @@ struct Hostile {
   std::string scene;      ///< scene text ("" = the default scene file)
   std::string args;       ///< after `run SCENE`
   std::string expect;     ///< in the one error line
+  std::string model = {}; ///< written beside the scene as m.yaml: seed_quad's file with this replacement
 };
+
+/// `text` with `from` replaced by `to` (once).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+/// seed_quad's model file with one line replaced.
+std::string seed_quad_with(const std::string& from, const std::string& to) {
+  return replaced(dronesim::test::read_file(dronesim::test::source_path("assets/drones/seed_quad.yaml")), from, to);
+}
+
+std::string crowd(int n) {
+  std::string s = "name: crowd\nduration: 1\ndrones:\n";
+  for (int i = 0; i < n; ++i) s += "  - {name: d" + std::to_string(i) + ", model: seed_quad, position: [0, 0, 1]}\n";
+  return s;
+}
 
 class HostileInput : public ::testing::TestWithParam<Hostile> {};
 
@@ -207,6 +225,7 @@ TEST_P(HostileInput, OneLineExitTwoNothingWritten) {
   const Hostile& h = GetParam();
   dronesim::test::TempDir dir("hostile");
   const std::string scene = h.scene.empty() ? dronesim::test::source_path("scenes/default.yaml") : dir.write("s.yaml", h.scene);
+  if (!h.model.empty()) dir.write("m.yaml", h.model);
   const Result r = run_cli("run " + scene + " --out " + dir.str() + "/o " + h.args, dir.str());
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -239,7 +258,18 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"SeedFlagTooLarge", "", "--seed 99999999999999999999", "--seed: must be a whole number"},
         Hostile{"SeedFlagNotANumber", "", "--seed 12abc", "--seed: must be a whole number"},
         Hostile{"SizeFlagOverflow", "", "--frames x --size 4294967312x4294967312", "--size: expected WxH"},
-        Hostile{"SizeFlagJunk", "", "--frames x --size 64x64junk", "--size: expected WxH"}),
+        Hostile{"SizeFlagJunk", "", "--frames x --size 64x64junk", "--size: expected WxH"},
+        Hostile{"UnderTheGround", "name: q\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, -10]}\n", "",
+                "drones[0].position: below the ground"},
+        Hostile{"TenThousandAtOnePoint", crowd(10000), "", "drones[1].position: overlaps drone 'd0'"},
+        Hostile{"NearlySingularMixer", "name: q\ndrones:\n  - {name: d0, model: m.yaml, position: [0, 0, 1]}\n", "",
+                "rotors: rotor layout gives a singular or nearly singular mixer",
+                replaced(seed_quad_with("{position: [0.0, -0.25, 0.0], spin: 1}", "{position: [0.0, -1.0e-9, 0.0], spin: 1}"),
+                         "{position: [0.0, 0.25, 0.0], spin: 1}", "{position: [0.0, 1.0e-9, 0.0], spin: 1}")},
+        Hostile{"MassOffByOrders", "name: q\ndrones:\n  - {name: d0, model: m.yaml, position: [0, 0, 1]}\n", "",
+                "mass: must be between 1 g and 1000 kg", seed_quad_with("mass: 1.0 ", "mass: 1.0e6 ")},
+        Hostile{"WmaxOffByOrders", "name: q\ndrones:\n  - {name: d0, model: m.yaml, position: [0, 0, 1]}\n", "",
+                "w_max: must be at most 1e5", seed_quad_with("w_max: 800.0", "w_max: 8.0e9")}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(Cli, DeviceAsSceneIsRefusedWithoutReading) {
