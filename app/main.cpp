@@ -2,6 +2,8 @@
 // Exit status: 0 done; 2 bad input (one line "FILE:LINE:COL: FIELD: what is wrong"); 1 run-time failure.
 #include <unistd.h>
 
+#include <csignal>
+
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cmath>
@@ -22,6 +24,8 @@
 #include "engine/scene.hpp"
 
 namespace {
+
+volatile std::sig_atomic_t g_signal = 0;  ///< the signal that asked the run to stop
 
 /// Bad flag values are reported like file errors; the "file" is the command line and the
 /// column is the argument's position in it.
@@ -123,6 +127,13 @@ int run_command(const std::string& scene_file, std::optional<double> duration, s
       capture->set_overlay([&](int w, int h) { overlay->draw(w, h, 1.0 / ff.fps); });
     }
   };
+  // SIGINT / SIGTERM: stop at the next tick, write complete files, exit 128 + signal.
+  struct sigaction action {};
+  action.sa_handler = [](int sig) { g_signal = sig; };
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+  opt.interrupted = [] { return g_signal != 0; };
   const dronesim::RunSummary s = dronesim::run_scene(scene, opt);
   int crashed = 0;
   for (const auto& d : s.drones) crashed += d.crashed ? 1 : 0;
@@ -130,6 +141,10 @@ int run_command(const std::string& scene_file, std::optional<double> duration, s
               s.sim_time_s, s.wall_time_s, s.real_time_factor, s.drones.size(), crashed, opt.out_dir.c_str());
   for (const auto& d : s.drones) {
     if (d.crashed) std::printf("  %s crashed at t = %.3f s: %s\n", d.name.c_str(), d.crash_time_s, d.crash_reason.c_str());
+  }
+  if (s.interrupted) {
+    std::fprintf(stderr, "dronesim: interrupted at t = %.3f s; the files hold the run up to then\n", s.sim_time_s);
+    return 128 + g_signal;
   }
   return 0;
 }

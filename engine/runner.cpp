@@ -27,7 +27,12 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   const double duration = options.duration.value_or(scene.duration);
   const long total_ticks = options.end_tick.value_or(std::lround(duration * scene.world.physics_hz));
   const long progress_every = std::max(1L, total_ticks / 200);
+  bool stopped = false;
   while (session.ticks() < total_ticks) {
+    if (options.interrupted && options.interrupted()) {
+      stopped = true;
+      break;
+    }
     if (!session.step() && session.paused() && !session.input_pending()) {
       std::fprintf(stderr, "dronesim: paused at t = %.3f s by scripted input, with nothing left to resume it: the run ends here\n",
                    session.world().time());
@@ -39,7 +44,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     }
   }
   if (options.progress) std::fputc('\n', stderr);
-  return session.finish();
+  return session.finish(stopped);
 }
 
 }  // namespace dronesim

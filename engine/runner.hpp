@@ -21,6 +21,9 @@ struct RunOptions {
   /// Called once the session exists, before the first tick: attach scripted input, replays, overlays.
   std::function<void(Session&)> on_start;
   std::optional<long> end_tick;         ///< stop at this session tick instead (replays)
+  /// Polled at every tick boundary: when it turns true the run stops there and writes complete
+  /// files up to that time, with "interrupted": true in summary.json (SIGINT, SIGTERM).
+  std::function<bool()> interrupted;
 };
 
 /// Runs the scene; with options.out_dir set writes DIR/telemetry.csv and DIR/summary.json,

@@ -165,8 +165,9 @@ RunSummary Session::summary() const {
   return summary;
 }
 
-RunSummary Session::finish() {
-  const RunSummary s = summary();
+RunSummary Session::finish(bool interrupted) {
+  RunSummary s = summary();
+  s.interrupted = interrupted;
   for (Sink& sink : sinks_) sink.sink->finish();
   if (telemetry_) {
     telemetry_->commit();
@@ -184,6 +185,7 @@ nlohmann::json to_json(const RunSummary& s) {
   j["real_time_factor"] = s.real_time_factor;
   j["physics_hz"] = s.physics_hz;
   j["seed"] = s.seed;
+  if (s.interrupted) j["interrupted"] = true;
   j["drones"] = nlohmann::json::array();
   for (const DroneSummary& d : s.drones) {
     nlohmann::json o;

@@ -102,6 +102,7 @@ struct RunSummary {
   double real_time_factor = 0.0;
   double physics_hz = 0.0;
   std::uint64_t seed = 0;
+  bool interrupted = false;  ///< stopped by a signal before the end
   std::vector<DroneSummary> drones;
 };
 
@@ -150,8 +151,9 @@ class Session {
   double wall_seconds() const;
   /// Metrics so far (wall_time_s is the time since the session began).
   RunSummary summary() const;
-  /// Ends the run: frame sinks finish, telemetry and summary.json are committed. Returns the summary.
-  RunSummary finish();
+  /// Ends the run: frame sinks finish, telemetry and summary.json are committed (with
+  /// "interrupted": true when the run was stopped early). Returns the summary.
+  RunSummary finish(bool interrupted = false);
 
  private:
   void apply(const Command& command);

@@ -285,3 +285,30 @@ TEST(Cli, EmptyOutFlagIsRefused) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--out: must not be empty"), std::string::npos) << r.err;
 }
+
+TEST(Cli, InterruptWritesCompleteFilesAndExits128PlusTheSignal) {
+  for (const auto& [sig, code] : {std::pair<const char*, int>{"INT", 130}, std::pair<const char*, int>{"TERM", 143}}) {
+    dronesim::test::TempDir dir("interrupt");
+    // GIVEN a run that would take about half a minute
+    const std::string cmd = "sh -c '" + std::string(DRONESIM_BINARY) + " run " +
+                            dronesim::test::source_path("scenes/default.yaml") + " --duration 10000 --out " + dir.str() +
+                            "/o >/dev/null 2>" + dir.str() + "/err.txt & pid=$!; sleep 1; kill -" + sig +
+                            " $pid; wait $pid; exit $?'";
+    // WHEN it gets the signal after 1 s
+    const int rc = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(rc));
+    // THEN it exits 128 + signal, with whole files up to then and no temporary left
+    EXPECT_EQ(WEXITSTATUS(rc), code) << sig;
+    const auto j = nlohmann::json::parse(dronesim::test::read_file(dir.str() + "/o/summary.json"));
+    EXPECT_TRUE(j["interrupted"].get<bool>());
+    const double t = j["sim_time_s"].get<double>();
+    EXPECT_GT(t, 1.0);
+    EXPECT_LT(t, 10000.0);
+    const std::string csv = dronesim::test::read_file(dir.str() + "/o/telemetry.csv");
+    EXPECT_EQ(csv.back(), '\n');
+    for (const auto& entry : std::filesystem::directory_iterator(dir.str() + "/o")) {
+      EXPECT_NE(entry.path().extension(), ".tmp") << "left behind: " << entry.path();
+    }
+    EXPECT_NE(dronesim::test::read_file(dir.str() + "/err.txt").find("interrupted at t ="), std::string::npos);
+  }
+}
