@@ -86,6 +86,10 @@ int run_command(const std::string& scene_file, std::optional<double> duration, s
   }
   if (!ff.video.empty() && !ff.video.ends_with(".mp4")) flag_error(argc, argv, "--video", "expected a file name ending in .mp4");
   const dronesim::Scene scene = dronesim::load_scene(scene_file);
+  if (ff.fps > scene.world.physics_hz) {
+    flag_error(argc, argv, "--fps", "must not exceed the scene's physics rate (" + dronesim::ctrl::format_number(scene.world.physics_hz) +
+                                        " Hz): a frame is taken at a tick");
+  }
   if (duration && *duration * scene.world.physics_hz > dronesim::kMaxTicks) {
     flag_error(argc, argv, "--duration", "longer than the limit of 1e12 physics ticks");
   }
@@ -161,10 +165,16 @@ int analyze_command(const std::string& input, const std::vector<double>& q, cons
   dronesim::AnalyzeOptions opt;
   if (!q.empty()) {
     if (q.size() != 12) flag_error(argc, argv, "--q", "expected 12 state weights");
+    for (double v : q) {
+      if (!(std::isfinite(v) && v >= 0.0)) flag_error(argc, argv, "--q", "state weights must be finite and not negative");
+    }
     opt.q = Eigen::Map<const Eigen::VectorXd>(q.data(), 12);
   }
   if (!r.empty()) {
     if (r.size() != 4) flag_error(argc, argv, "--r", "expected 4 input weights");
+    for (double v : r) {
+      if (!(std::isfinite(v) && v > 0.0)) flag_error(argc, argv, "--r", "input weights must be finite and positive");
+    }
     opt.r = Eigen::Map<const Eigen::VectorXd>(r.data(), 4);
   }
   const nlohmann::json report = dronesim::analyze_file(resolve_analysis_input(input), opt);

@@ -1,9 +1,25 @@
 #include "engine/parallel.hpp"
 
+#include <stdexcept>
+#include <string>
+#include <system_error>
+
 namespace dronesim {
 
 ParallelFor::ParallelFor(unsigned threads) {
-  for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker(i); });
+  try {
+    for (unsigned i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker(i); });
+  } catch (const std::system_error& e) {
+    // Stop and join the workers already started before giving up: a half-built pool must not
+    // be left waiting (it used to deadlock while unwinding).
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    start_.notify_all();
+    for (auto& t : workers_) t.join();
+    throw std::runtime_error("cannot start " + std::to_string(threads) + " threads (DRONESIM_THREADS): " + e.what());
+  }
 }
 
 ParallelFor::~ParallelFor() {

@@ -1,6 +1,8 @@
 #include "engine/session.hpp"
 
 #include <chrono>
+#include <cstdio>
+#include <stdexcept>
 #include <cmath>
 #include <filesystem>
 
@@ -170,9 +172,20 @@ RunSummary Session::finish(bool interrupted) {
   s.interrupted = interrupted;
   for (Sink& sink : sinks_) sink.sink->finish();
   if (telemetry_) {
-    telemetry_->commit();
+    // Both or neither: the summary is written whole before the telemetry is committed.
+    const std::string summary_path = options_.out_dir + "/summary.json";
+    const std::string summary_tmp = write_temporary(summary_path, to_json(s).dump(2) + "\n");
+    try {
+      telemetry_->commit();
+    } catch (...) {
+      std::remove(summary_tmp.c_str());
+      throw;
+    }
     telemetry_.reset();
-    write_file_atomically(options_.out_dir + "/summary.json", to_json(s).dump(2) + "\n");
+    if (std::rename(summary_tmp.c_str(), summary_path.c_str()) != 0) {
+      std::remove(summary_tmp.c_str());
+      throw std::runtime_error("cannot write " + summary_path);
+    }
   }
   return s;
 }

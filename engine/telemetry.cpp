@@ -81,12 +81,21 @@ void TelemetryWriter::commit() {
   }
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
+std::string write_temporary(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (std::fclose(f) != 0 || !ok) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  }
+  return tmp;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = write_temporary(path, text);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   }

@@ -39,5 +39,7 @@ class TelemetryWriter {
 
 /// Writes `text` to path + ".tmp" and renames it onto path.
 void write_file_atomically(const std::string& path, const std::string& text);
+/// Writes `text` to path + ".tmp" and returns that name (the caller renames or removes it).
+std::string write_temporary(const std::string& path, const std::string& text);
 
 }  // namespace dronesim

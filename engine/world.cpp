@@ -1,5 +1,6 @@
 #include "engine/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -26,6 +27,7 @@ bool finite_body(const btRigidBody& b) {
 constexpr double kRunawayDistance = 1e5;  // m
 constexpr double kRunawaySpeed = 1e3;     // m/s
 constexpr std::size_t kParallelFrom = 512;  // drones
+constexpr unsigned kMaxThreads = 64;         // DRONESIM_THREADS is capped here
 constexpr double kCollisionGap = 0.2;         // s apart before a new contact counts again
 
 }  // namespace
@@ -37,7 +39,10 @@ World::World(const Scene& scene, std::uint64_t seed)
   // single-threaded step is ~70 % of the time and waking a worker costs about as much as it
   // saves, so one thread is the default.
   unsigned threads = 1;
-  if (const char* env = std::getenv("DRONESIM_THREADS")) threads = static_cast<unsigned>(std::max(1, std::atoi(env)));
+  if (const char* env = std::getenv("DRONESIM_THREADS")) {
+    // Capped: more workers than this only queue for the same cores.
+    threads = static_cast<unsigned>(std::clamp(std::atoi(env), 1, static_cast<int>(kMaxThreads)));
+  }
   if (threads > 1 && drones_.size() >= kParallelFrom) pool_ = std::make_unique<ParallelFor>(threads);
   if (scene.world.downwash.enabled) downwash_ = std::make_unique<Downwash>(scene.world.downwash);
 }

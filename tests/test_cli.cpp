@@ -259,6 +259,7 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"SeedFlagNotANumber", "", "--seed 12abc", "--seed: must be a whole number"},
         Hostile{"SizeFlagOverflow", "", "--frames x --size 4294967312x4294967312", "--size: expected WxH"},
         Hostile{"SizeFlagJunk", "", "--frames x --size 64x64junk", "--size: expected WxH"},
+        Hostile{"FpsAbovePhysicsRate", "", "--frames x --fps 5000", "--fps: must not exceed the scene's physics rate"},
         Hostile{"UnderTheGround", "name: q\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, -10]}\n", "",
                 "drones[0].position: below the ground"},
         Hostile{"TenThousandAtOnePoint", crowd(10000), "", "drones[1].position: overlaps drone 'd0'"},
@@ -311,4 +312,27 @@ TEST(Cli, InterruptWritesCompleteFilesAndExits128PlusTheSignal) {
     }
     EXPECT_NE(dronesim::test::read_file(dir.str() + "/err.txt").find("interrupted at t ="), std::string::npos);
   }
+}
+
+TEST(Cli, AnalyzeWeightsAreCheckedLikeFlags) {
+  dronesim::test::TempDir dir("analyze_weights");
+  for (const std::string& args : {std::string("--q -1 1 1 1 1 1 1 1 1 1 1 1"), std::string("--q nan 1 1 1 1 1 1 1 1 1 1 1"),
+                                  std::string("--r 0 0 0 0")}) {
+    const Result r = run_cli("analyze seed_quad " + args, dir.str());
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("command-line:1:", 0), 0u) << r.err;
+  }
+}
+
+TEST(Cli, SummaryAndTelemetryAreWrittenBothOrNeither) {
+  // GIVEN an output folder where summary.json cannot be written (a directory is in its way)
+  dronesim::test::TempDir dir("both_or_neither");
+  std::filesystem::create_directories(dir.str() + "/o/summary.json.tmp");
+  const Result r = run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 0.5 --out " + dir.str() + "/o",
+                           dir.str());
+  // THEN the run fails at run time, and no telemetry.csv is left looking complete
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/o/telemetry.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/o/telemetry.csv.tmp"));
 }
