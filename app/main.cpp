@@ -124,7 +124,7 @@ int run_command(const std::string& scene_file, std::optional<double> duration, s
     // Frames show what the input did to the view and the selection.
     capture->set_view([&](dronesim::Snapshot& snap) {
       dronesim::mark_selection(snap, *interaction);
-      return interaction->camera();
+      return interaction->camera(snap);
     });
     if (ff.gui_overlay) {
       overlay = std::make_unique<dronesim::PanelOverlay>(*interaction);

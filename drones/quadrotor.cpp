@@ -42,7 +42,10 @@ ctrl::State Quadrotor::state() const {
   return s;
 }
 
-void Quadrotor::settle_attitude_sign() { q_ref_ = state().q_WB; }
+void Quadrotor::settle_attitude_sign() {
+  const Eigen::Quaterniond q = to_eigen(body_->getWorldTransform().getRotation());
+  q_ref_ = q.dot(q_ref_) < 0.0 ? Eigen::Quaterniond(-q.coeffs()) : q;
+}
 
 double Quadrotor::ground_effect_gain(double prop_radius, double height) {
   const double h = std::max(height, 0.5 * prop_radius);

@@ -60,7 +60,7 @@ class Quadrotor {
   /// True state from the body's own transform (no motion-state interpolation). The quaternion
   /// is kept on the hemisphere of the last settled one (no sign jumps from row to row).
   ctrl::State state() const;
-  /// Once per physics tick, after Bullet's step: the current attitude becomes the reference
+  /// Once per physics tick, between Bullet's steps: the current attitude becomes the reference
   /// hemisphere for state(). (Not in state() itself, which drawing may call at any time.)
   void settle_attitude_sign();
   /// Thrust gain near the ground at z = 0 (set by the world: its ground and the model's option).

@@ -233,6 +233,9 @@ bool World::advance(std::size_t i) {
     mark_crashed(d, finite ? "diverged (runaway state)" : "diverged (non-finite state)");
     return false;
   }
+  // The attitude Bullet reached last step becomes the sign reference, in this per-drone pass
+  // rather than one of its own (a quaternion a tick older picks the same sign).
+  q.settle_attitude_sign();
   if (!d.crashed && tick_ % d.control_every == d.control_phase) {
     d.last_wrench = d.controller->update(q.state(), d.setpoint);
     const Allocation a = q.mixer().allocate(d.last_wrench.as_vector());
@@ -271,9 +274,6 @@ void World::step() {
 
   // maxSubSteps = 0: exactly one step of dt_, no interpolation, forces cleared afterwards.
   dynamics_->stepSimulation(dt_, 0);
-  for (DroneRuntime& d : drones_) {
-    if (d.in_world) d.quad->settle_attitude_sign();
-  }
   ++tick_;
   check_contacts();
   advance_waypoints();

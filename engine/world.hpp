@@ -72,8 +72,6 @@ class World {
 
   std::size_t size() const { return drones_.size(); }
   const DroneRuntime& drone(std::size_t i) const { return drones_[i]; }
-  /// The Bullet body itself, for tests and fault injection (not for control code).
-  btRigidBody& body(std::size_t i) { return drones_[i].quad->body(); }
   btDiscreteDynamicsWorld& bullet() { return *dynamics_; }
 
   // Commands. They take effect from the next step(); the Session calls them at tick boundaries.

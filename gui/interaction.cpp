@@ -36,7 +36,7 @@ Interaction::Interaction(Session& session, int width, int height)
     : session_(&session), width_(width), height_(height), selected_(session.world().size(), 0) {
   if (!selected_.empty()) selected_[0] = 1;
   configs_.resize(session.world().size());
-  sync();
+  refresh();
 }
 
 Interaction::~Interaction() = default;
@@ -55,11 +55,13 @@ void Interaction::set_viewport(int width, int height) {
 }
 
 Camera Interaction::camera() const {
+  // The scene camera may follow a drone, so it needs the drones' poses: a snapshot, only then.
+  return user_camera_ ? camera(Snapshot{}) : camera(take_snapshot(session_->world()));
+}
+
+Camera Interaction::camera(const Snapshot& snapshot) const {
   const World& w = session_->world();
-  if (!user_camera_) {
-    const Snapshot snap = take_snapshot(w);
-    return Camera::from_scene(session_->scene().camera, snap, session_->scene(), width_, height_);
-  }
+  if (!user_camera_) return Camera::from_scene(session_->scene().camera, snapshot, session_->scene(), width_, height_);
   Eigen::Vector3d target = look_at_;
   if (follow_) {
     const std::vector<std::size_t> sel = selection();
@@ -107,6 +109,7 @@ void Interaction::wheel(double notches) {
 }
 
 std::string Interaction::handle(InputEvent e) {
+  refresh();
   e.tick = session_->ticks();
   std::string why;
   switch (e.kind) {
@@ -278,7 +281,9 @@ void Interaction::add_script(std::vector<InputEvent> events) {
                    [](const InputEvent& a, const InputEvent& b) { return a.tick < b.tick; });
 }
 
-void Interaction::sync() {
+void Interaction::refresh() {
+  if (!stale_) return;
+  stale_ = false;
   const World& w = session_->world();
   plan_.resize(w.size());
   for (std::size_t i = 0; i < w.size(); ++i) {
@@ -292,8 +297,10 @@ void Interaction::sync() {
 }
 
 void Interaction::before_tick(Session& session) {
-  // What this layer last asked for has landed (or been refused) by now: read the world again.
-  if (submitted_ == 0 || plan_.empty()) sync();
+  // What this layer asked for before the last boundary has landed (or been refused) by now: the
+  // world is read again when next needed (not every tick: that would copy every drone's plan).
+  // Commands still queued for this boundary keep the plan that includes them.
+  if (submitted_ == 0) stale_ = true;
   submitted_ = 0;
   while (next_script_ < script_.size() && script_[next_script_].tick <= session.ticks()) {
     InputEvent e = script_[next_script_++];

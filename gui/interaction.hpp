@@ -45,12 +45,17 @@ class Interaction final : public TickListener {
   std::vector<std::size_t> selection() const;
   /// The view camera now (scene camera until the person moves it).
   Camera camera() const;
+  /// The same, with the snapshot about to be drawn (saves taking a second one).
+  Camera camera(const Snapshot& snapshot) const;
   void set_viewport(int width, int height);
   bool ground_picking() const { return ground_picking_; }
   bool following() const { return follow_; }
   const std::string& last_error() const { return last_error_; }
   /// The configuration the panel shows for drone i: the last one it asked for that the world took.
-  const ctrl::ControllerConfig& config(std::size_t i) const { return configs_[i]; }
+  const ctrl::ControllerConfig& config(std::size_t i) {
+    refresh();
+    return configs_[i];
+  }
   Session& session() { return *session_; }
 
   /// What the `p` key does to each selected drone: a velocity change (m/s, world frame) over
@@ -66,7 +71,7 @@ class Interaction final : public TickListener {
   void wheel(double notches);
   void user_camera();  ///< takes over the view from the scene camera
   void record(const InputEvent& e);
-  void sync();  ///< reads targets, queues, configurations and wind back from the world
+  void refresh();  ///< when stale, reads targets, queues, configurations and wind back from the world
   int drone_index(const std::string& name) const { return session_->scene().drone_index(name); }
 
   Session* session_;
@@ -76,6 +81,7 @@ class Interaction final : public TickListener {
   std::vector<std::vector<Eigen::Vector3d>> plan_;  ///< per drone: target, then queued waypoints
   WindDesc wind_;
   int submitted_ = 0;            ///< commands submitted since the last tick boundary
+  bool stale_ = true;            ///< the world may have moved on from plan_, configs_, wind_
   bool paused_ = false;          ///< what the last pause toggle asked for
   bool ground_picking_ = false;
   bool follow_ = false;

@@ -236,7 +236,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     Snapshot snap = take_snapshot(session.world());
     trails.record(snap, scene.camera.trail_seconds);
     mark_selection(snap, input);
-    renderer.draw(snap, input.camera(), scene.camera);
+    renderer.draw(snap, input.camera(snap), scene.camera);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb_w, fb_h);
     glClearColor(0.1f, 0.1f, 0.12f, 1.0f);

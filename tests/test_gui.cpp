@@ -61,7 +61,7 @@ TEST(Golden, FrameWithThePanelOpen) {
     session.step_until(t);
     Snapshot snap = take_snapshot(session.world());
     mark_selection(snap, input);
-    renderer.draw(snap, input.camera(), s.camera);
+    renderer.draw(snap, input.camera(snap), s.camera);
     renderer.bind_framebuffer();
     overlay.draw(900, 600, 0.5);
     frame = renderer.read_back();
