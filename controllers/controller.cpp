@@ -105,6 +105,7 @@ Wrench CascadedController::update(const State& x, const Setpoint& sp) {
     // position loop's turning target, which is what limits aggressive position gains.
     diag_.R_d = target_.R_d;
     diag_.integral = position_.integral();
+    diag_.thrust_limited = target_.vertical_limited;
     if (config_.position.rate_feedforward && inner_steps_ > 0) target_.w_d = vee(R_d_prev.transpose() * target_.R_d - target_.R_d.transpose() * R_d_prev) / (2.0 * dt_outer);
   }
   ++inner_steps_;

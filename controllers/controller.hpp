@@ -64,6 +64,9 @@ struct ControllerConfig {
 struct ControllerDiagnostics {
   Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();  ///< desired attitude
   Eigen::Vector3d integral = Eigen::Vector3d::Zero(); ///< position I terms, N
+  /// The vertical force the position loop asked for exceeds the thrust limit (reported in
+  /// telemetry's `saturated` with the mixer's clipping).
+  bool thrust_limited = false;
   double state_cost = 0.0;                            ///< LQR: integral of x^T Q x so far
   double control_cost = 0.0;                          ///< LQR: integral of u^T R u so far
 

@@ -56,7 +56,14 @@ void LqrController::reset() {
 }
 
 Wrench LqrController::update(const State& x, const Setpoint& sp) {
-  Vector12 e = hover_error_state(x, sp.p_W, sp.v_W, sp.yaw);
+  // The hover linearisation holds near hover: a far setpoint is approached through a reference
+  // at most kMaxPositionError away along the error (as max_position_error does for the cascaded
+  // loop), so the drone cruises at the speed the gains settle to instead of tilting past 90 deg
+  // (a 4 m step used to flip a seed_quad or a Crazyflie into the ground).
+  Eigen::Vector3d p_ref = sp.p_W;
+  const Eigen::Vector3d error = sp.p_W - x.p_W;
+  if (error.norm() > kMaxPositionError) p_ref = x.p_W + error * (kMaxPositionError / error.norm());
+  Vector12 e = hover_error_state(x, p_ref, sp.v_W, sp.yaw);
   // Feed-forward of a trajectory, in the hover linearisation (yaw frame): an acceleration a
   // needs the tilt (roll, pitch) = (-a_y, a_x) / g and thrust m a_z; its jerk the rates
   // (-j_y, j_x) / g. The error is taken from that reference state and its input added.
@@ -74,7 +81,10 @@ Wrench LqrController::update(const State& x, const Setpoint& sp) {
   diag_.R_d = Eigen::AngleAxisd(sp.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 
   Wrench w;
-  w.thrust = std::clamp(design_.plant.u0[0] + u[0], 0.0, vehicle_.max_thrust);
+  // The design's thrust input is the vertical force at hover; tilted, the same vertical force
+  // needs 1 / b3_z of it (vertical priority, as for the cascaded loop), up to 60 deg of tilt.
+  const double b3_z = x.q_WB.toRotationMatrix()(2, 2);
+  w.thrust = std::clamp((design_.plant.u0[0] + u[0]) / std::max(b3_z, 0.5), 0.0, vehicle_.max_thrust);
   w.torque_B = u.tail<3>();
   // The motors will produce this command after their lag: predict it for the next step.
   const Eigen::Vector4d sent(w.thrust - design_.plant.u0[0], w.torque_B.x(), w.torque_B.y(), w.torque_B.z());

@@ -35,6 +35,9 @@ class LqrController final : public Controller {
   void reset() override;
   void set_config(const ControllerConfig& config) override;
   const LqrDesign& design() const { return design_; }
+  /// The longest position error the linear law sees, m (farther setpoints are approached
+  /// through a reference this far along the error). The lesson's 1 m steps are within it.
+  static constexpr double kMaxPositionError = 1.0;
 
  private:
   void install(const ControllerConfig& config, LqrDesign design);

@@ -41,6 +41,8 @@ class Pid {
 
   void set_gains(const PidGains& gains) { gains_ = gains; }
   void set_limits(const PidLimits& limits) { limits_ = limits; }
+  /// Sets only the integrator's error clamp (see PidLimits::i_zone), e.g. per step.
+  void set_i_zone(double i_zone) { limits_.i_zone = i_zone; }
   void set_derivative_filter(double tau_d) { tau_d_ = tau_d; }
   /// Enables or disables anti-windup (on by default; off only to show windup in a lesson).
   void set_anti_windup(bool on) { anti_windup_ = on; }

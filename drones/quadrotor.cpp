@@ -89,8 +89,15 @@ void Quadrotor::apply_forces(const Eigen::Vector3d& wind_W, const Eigen::Vector3
   }
   if (m.rotor_inertia > 0.0) {
     yaw_torque += m.rotor_inertia * m.spins.dot(w_dot_);
+    // The gyroscopic torque at the step's middle: the body rate extrapolated half a step from the
+    // last two, w_mid = w_k + (w_k - w_{k-1}) / 2 (second order). Evaluated at w_k (explicit
+    // Euler), the term carries an error of -(dt/2) J^-1 J_r S (w_dot x e_z) per unit time, which
+    // accumulates into a constant body-rate offset once a manoeuvre ends.
     const btVector3 w_B = body_->getAngularVelocity() * R;  // R^T w_W
-    body_->applyTorque(R * btVector3(w_B.y(), -w_B.x(), 0.0) * (m.rotor_inertia * spin_sum));
+    const btVector3 w_mid = has_last_w_B_ ? w_B + 0.5 * (w_B - last_w_B_) : w_B;
+    last_w_B_ = w_B;
+    has_last_w_B_ = true;
+    body_->applyTorque(R * btVector3(w_mid.y(), -w_mid.x(), 0.0) * (m.rotor_inertia * spin_sum));
   }
   body_->applyTorque(z_W * yaw_torque);
 

@@ -10,7 +10,7 @@
 // the body has sign s_i spins about -s_i e_z (angular momentum h_i = -s_i J_r w_i e_z), so Euler's
 // equation with internal rotors, J w_dot + w x (J w + sum h_i) + sum h_i_dot = tau, puts on the body
 //   spin-up reaction   + J_r (sum s_i w_dot_i) e_z
-//   gyroscopic         + J_r (w_B x e_z) (sum s_i w_bar_i)
+//   gyroscopic         + J_r (w_B x e_z) (sum s_i w_bar_i)   (w_B at mid-step, extrapolated)
 // (with s_i the rotor's spin direction instead, both read with a minus sign).
 // Mass and inertia come from the model, not from the collision box.
 #pragma once
@@ -112,6 +112,8 @@ class Quadrotor {
   Eigen::Quaterniond q_ref_ = Eigen::Quaterniond::Identity();  ///< hemisphere reference for state()
   double dt_ = 0.0;                               ///< physics step, s
   Eigen::Vector4d angles_ = Eigen::Vector4d::Zero();  ///< propeller angles, rad
+  btVector3 last_w_B_{0.0, 0.0, 0.0};             ///< body rate at the last step's start (gyroscopic term)
+  bool has_last_w_B_ = false;                     ///< last_w_B_ is valid
 };
 
 }  // namespace dronesim

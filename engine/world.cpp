@@ -293,7 +293,7 @@ bool World::advance(std::size_t i) {
       q.set_rotor_commands(w);
     } else {
       const Allocation a = q.mixer().allocate(d.last_wrench.as_vector());
-      d.last_saturated = a.saturated;
+      d.last_saturated = a.saturated || d.controller->diagnostics().thrust_limited;
       d.controller->report_saturation(a.saturated);
       q.set_rotor_commands(a.w_cmd);
     }

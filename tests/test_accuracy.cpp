@@ -211,8 +211,51 @@ TEST(Accuracy, ClosedLoopFlipAgainstAReferenceFlight) {
   }
   std::printf("\n");
   // THEN the simulator agrees with the reference, at first order in the step
-  EXPECT_LT(err_p[1], 5e-3);  // README: 4.2 mm and 0.28 degrees at 1 kHz
+  EXPECT_LT(err_p[1], 5e-3);  // README: 3.7 mm and 0.26 degrees at 1 kHz
   EXPECT_LT(err_q[1], 0.3);
   expect_first_order(err_p, "flip position");
   expect_first_order(err_q, "flip attitude");
+}
+
+TEST(Accuracy, GyroscopicRotorTorqueAgainstRk4) {
+  // GIVEN a seed_quad (J_x = J_y) tumbling at 1 rad/s about a horizontal axis, its rotor pairs at
+  // 400 and 600 rad/s (no reaction torque: c_d = 0, so only the rotors' gyroscopic torque
+  // J_r (w x e_z) sum s_i w_i turns the body rate; the pairs balance, so thrust adds no torque)
+  auto m = seed_model();
+  m->ground_effect = false;
+  m->drag_linear.setZero();
+  m->drag_rotor.setZero();
+  m->c_d = 0.0;
+  m->motor_tau = 0.0;
+  const Eigen::Vector4d speeds(400.0, 600.0, 400.0, 600.0);
+  const double spin_sum = m->spins.dot(speeds);
+  ASSERT_NE(spin_sum, 0.0);
+  const Eigen::Vector3d w0(0.8, -0.6, 0.0);
+  const double T = 5.0;
+  // THEN Euler's equations with that torque, by RK4 at 0.1 ms, give the reference body rate
+  const double J_r = m->rotor_inertia;
+  test::RotationState ref;
+  ref.w = w0;
+  ref = test::rk4_rotation(ref, m->inertia.asDiagonal(), [&](const Eigen::Quaterniond&, const Eigen::Vector3d& w) {
+    return Eigen::Vector3d(J_r * spin_sum * w.cross(Eigen::Vector3d::UnitZ()));
+  }, 1e-4, static_cast<int>(T / 1e-4));
+  // (the precession turns the rate by J_r |sum| / J_x = 2.4 rad/s: about two turns in 5 s)
+  EXPECT_GT(std::abs(ref.w.x() - w0.x()) + std::abs(ref.w.y() - w0.y()), 0.1);
+  double err[4];
+  std::printf("gyroscopic precession 5 s (body-rate error rad/s):");
+  for (int k = 0; k < 4; ++k) {
+    InitialState init;
+    init.p_W = Eigen::Vector3d(0, 0, 100);
+    init.w_B = w0;
+    Free f(*m, init, 0.0, 1.0 / kRates[k]);
+    f.quad.set_rotor_speeds(speeds);
+    f.run(T);
+    err[k] = (f.quad.state().w_B - ref.w).norm();
+    std::printf(" %g Hz %.3g", kRates[k], err[k]);
+  }
+  std::printf("\n");
+  EXPECT_LT(err[1], 1e-4);  // README: below 1e-4 rad/s after 5 s at 1 kHz
+  // AND the error shrinks with the step at least as fast as the first-order cases' (here faster:
+  // the term is evaluated at mid-step)
+  for (int k = 0; k + 1 < 4; ++k) EXPECT_GT(err[k] / err[k + 1], 1.7) << kRates[k] << " -> " << kRates[k + 1] << " Hz";
 }

@@ -3,8 +3,10 @@
 
 For one model it flies, with `build/dronesim run`:
   step_x, step_z   a 1 m step at t = 5 s (x, then z), without and with a 1.5 m/s steady side wind
+  far_x            a 4 m step along x, the same way, with its altitude excursion max |z - z_ref|
   push             a push worth 3 m/s (m * 3 N s over 0.3 s) along x at t = 5 s, without and with wind
-and prints overshoot, 2 % settling time after the step, the error 4 s after the step, and the
+and prints overshoot, 2 % settling time after the step, the error 4 s after the step (and for
+far_x the largest altitude excursion after it, target 5 cm), and the
 error 3 s after the push ends. Gains given on the command line override the model's, and
 --model KEY=VALUE changes a top-level key of the model file itself (e.g. motor_tau=0.025), to
 check the gains against a vehicle that differs from the nominal one.
@@ -42,6 +44,8 @@ def scene(model, kind, wind, gains, ref=None):
     ev = ""
     if kind == "step_x":
         ev = "events:\n  - {t: 5.0, drone: d, target: [1, 0, 2]}\n"
+    elif kind == "far_x":
+        ev = "events:\n  - {t: 5.0, drone: d, target: [4, 0, 2]}\n"
     elif kind == "step_z":
         ev = "events:\n  - {t: 5.0, drone: d, target: [0, 0, 3]}\n"
     else:
@@ -64,13 +68,14 @@ def fly(model, kind, wind, gains):
     if kind == "push":
         return {"err_3s_after": err_at(5.3 + 3.0), "max": summary["max_error_m"]}
     settle = summary["settling_time_s"]
+    dz = max(abs(float(r["z"]) - float(r["z_ref"])) for r in rows if float(r["t"]) >= 5.0)
     return {"overshoot": summary["overshoot_pct"], "settling": None if settle is None else settle,
-            "err_4s_after": err_at(9.0)}
+            "err_4s_after": err_at(9.0), "max_dz": dz}
 
 
 def check(model, gains):
     out = {}
-    for kind in ("step_x", "step_z", "push"):
+    for kind in ("step_x", "step_z", "far_x", "push"):
         for wind in (False, True):
             out[(kind, wind)] = fly(model, kind, wind, gains)
     return out
@@ -88,8 +93,12 @@ def report(model, gains):
         else:
             s = m["settling"]
             good = (m["overshoot"] or 0) <= 10 and s is not None and s <= limit and m["err_4s_after"] <= 0.01
+            excursion = ""
+            if kind == "far_x":
+                good = good and m["max_dz"] <= 0.05
+                excursion = f", altitude excursion {100 * m['max_dz']:.2f} cm"
             print(f"  {tag}: overshoot {m['overshoot'] or 0:.1f} %, settling {s if s is None else round(s, 2)} s, "
-                  f"error 4 s after {100 * m['err_4s_after']:.2f} cm  {'ok' if good else 'MISS'}")
+                  f"error 4 s after {100 * m['err_4s_after']:.2f} cm{excursion}  {'ok' if good else 'MISS'}")
         ok = ok and good
     return ok
 

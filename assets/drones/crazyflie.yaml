@@ -62,7 +62,7 @@ controller:
     brake_accel: 3.0          # m/s^2: approach no faster than 0.3 g can brake (1 m x step settles in 1.26 s, was 1.80; a 4 m step overshoots 1.1 %, was 23.6)
     tilt_limit: 0.6
     k_R: [7.78e-3, 7.78e-3, 7.86e-3]
-    k_w: [6.67e-4, 6.67e-4, 1.35e-3]
+    k_w: [8.0e-4, 8.0e-4, 1.35e-3]
   # Hover LQR weights by Bryson's rule: 0.1 m, 0.5 m/s, 0.2 rad, 2 rad/s; inputs 0.1 N and
   # 2e-3 N*m.
   lqr:
