@@ -110,6 +110,9 @@ Invocation parse(int argc, const char* const* argv) {
   gui->add_option("--out", g.out_dir, "also write telemetry.csv and summary.json here");
   gui->add_option("--seed", gui_seed, "random seed (default: the scene's)");
   gui->add_option("--speed", g.speed, "real-time factor to start with, 0.1 to 10 (default 1)");
+  std::optional<double> render_scale;
+  gui->add_option("--render-scale", render_scale,
+                  "draw the 3D view at this fraction of the window's resolution, 0.25 to 1 (default: automatic on software GL)");
 
   AnalyzeArgs& a = inv.analyze;
   CLI::App* analyze = app.add_subcommand("analyze", "hover linearisation, eigenvalues, LQR and cascaded poles");
@@ -196,6 +199,10 @@ Invocation parse(int argc, const char* const* argv) {
     if (g.max_frames == 0 || g.max_frames < -1) inv.fail("--max-frames", "must be a positive number of frames");
     if (!g.screenshot.empty() && g.max_frames < 0) inv.fail("--screenshot", "needs --max-frames N");
     if (!(g.speed >= 0.1 && g.speed <= 10.0)) inv.fail("--speed", "must be between 0.1 and 10");
+    if (render_scale) {
+      if (!(*render_scale >= 0.25 && *render_scale <= 1.0)) inv.fail("--render-scale", "must be between 0.25 and 1");
+      g.render_scale = *render_scale;
+    }
     g.seed = parse_seed(inv, gui_seed);
   } else if (*analyze) {
     inv.command = Invocation::Command::analyze;

@@ -33,6 +33,7 @@ struct GuiArgs {
   std::string screenshot, record, out_dir;
   std::optional<std::uint64_t> seed;
   double speed = 1.0;
+  double render_scale = 0.0;  ///< 3D view resolution / window's (0: automatic on software GL)
 };
 
 struct AnalyzeArgs {

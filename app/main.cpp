@@ -174,6 +174,7 @@ int main(int argc, char** argv) {
         o.out_dir = inv.gui.out_dir;
         o.seed = inv.gui.seed;
         o.speed = inv.gui.speed;
+        o.render_scale = inv.gui.render_scale;
         const std::string file = inv.gui.scene.empty() ? std::string(DRONESIM_SOURCE_ROOT) + "/scenes/click_demo.yaml" : inv.gui.scene;
         const dronesim::Scene scene = dronesim::load_scene(file);
         dronesim::check_budget(scene, dronesim::estimate_cost(scene, 0.0, false), dronesim::RunBudget{});

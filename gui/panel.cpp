@@ -368,7 +368,7 @@ void Panel::plots_section(std::size_t) {
        70.0f, static_cast<float>(m.w_min), static_cast<float>(m.w_max));
 }
 
-void Panel::metrics_section(std::size_t f, const LoopState& loop) {
+void Panel::metrics_section(std::size_t f, LoopState& loop) {
   const Session& s = in_->session();
   const DroneRuntime& d = s.world().drone(f);
   const ctrl::StepMetrics m = s.metrics(f).step();
@@ -383,11 +383,34 @@ void Panel::metrics_section(std::size_t f, const LoopState& loop) {
   show("steady error", m.steady_state_error, "m");
   if (loop.fps > 0.0) {
     ImGui::Text("t = %.2f s   %.0f fps   %.2fx real time%s", s.world().time(), loop.fps, loop.rtf, s.paused() ? "   PAUSED" : "");
+    // The 3D view's resolution (the panel stays at the window's): automatic on software GL.
+    float scale = static_cast<float>(loop.render_scale);
+    ImGui::SetNextItemWidth(160.0f);
+    if (ImGui::SliderFloat("view resolution", &scale, 0.25f, 1.0f, "%.2f")) {
+      loop.render_scale = scale;
+      loop.auto_scale = false;
+    }
+    ImGui::SameLine();
+    ImGui::Checkbox("auto", &loop.auto_scale);
   } else {
     ImGui::Text("t = %.2f s   (headless frame)%s", s.world().time(), s.paused() ? "   PAUSED" : "");
   }
   for (const std::string& msg : s.messages()) ImGui::TextColored(kRed, "%s", msg.c_str());
   if (!in_->last_error().empty()) ImGui::TextColored(kRed, "input refused: %s", in_->last_error().c_str());
+}
+
+double next_render_scale(double scale, double fps) {
+  constexpr double kStep = 0.05;
+  if (!(fps > 0.0)) return scale;
+  double next = scale;
+  if (fps < 0.9 * LoopState::kTargetFps) {
+    // The cost follows the pixel count: scale^2 in proportion to the frame rate's shortfall.
+    next = scale * std::sqrt(fps / LoopState::kTargetFps);
+    next = std::floor(next / kStep + 1e-9) * kStep;
+  } else if (fps > 1.5 * LoopState::kTargetFps) {
+    next = scale + kStep;
+  }
+  return std::clamp(next, LoopState::kMinScale, 1.0);
 }
 
 void Panel::poles_section(std::size_t f) {

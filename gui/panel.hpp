@@ -23,7 +23,21 @@ struct LoopState {
   double speed = 1.0;        ///< asked-for real-time factor (0.1 .. 10)
   bool as_fast_as_possible = false;
   bool quit = false;         ///< set by the Quit button
+  /// The 3D view is drawn at this fraction of the window's resolution and scaled up (the panel
+  /// stays sharp). With auto_scale (the default on software GL, where the fill rate is what
+  /// costs) it follows the frame rate towards kTargetFps; --render-scale or the panel fixes it.
+  double render_scale = 1.0;
+  bool auto_scale = false;
+  bool software_gl = false;  ///< GL_RENDERER names llvmpipe or softpipe
+  static constexpr double kTargetFps = 30.0;
+  static constexpr double kMinScale = 0.5;
 };
+
+/// The next automatic render scale from the last frame rate: down in proportion to the shortfall
+/// (the cost follows the pixel count, the square of the scale) when under 0.9 kTargetFps, up by
+/// 0.05 when over 1.5 kTargetFps; within [kMinScale, 1], in steps of 0.05 (so the framebuffer is
+/// not re-made every frame).
+double next_render_scale(double scale, double fps);
 
 class Panel {
  public:
@@ -45,7 +59,7 @@ class Panel {
   void controller_section(std::size_t focus);
   void world_section(LoopState& loop);
   void plots_section(std::size_t focus);
-  void metrics_section(std::size_t focus, const LoopState& loop);
+  void metrics_section(std::size_t focus, LoopState& loop);
   void poles_section(std::size_t focus);
   void keys_section();
   /// One field: a slider per component and a typed value (Enter applies); the error under it.

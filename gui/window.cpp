@@ -175,6 +175,14 @@ int run_window(const Scene& scene, const GuiOptions& options) {
   ImGui_ImplOpenGL3_Init("#version 330");
   Panel panel(input);
   Renderer renderer(RenderOptions{view_width(fb_w), fb_h, 1024}, default_mesh_dir());
+  {
+    const char* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string renderer_name = name ? name : "";
+    loop.software_gl = renderer_name.find("llvmpipe") != std::string::npos || renderer_name.find("softpipe") != std::string::npos;
+  }
+  loop.auto_scale = options.render_scale <= 0.0 && loop.software_gl;
+  loop.render_scale = options.render_scale > 0.0 ? options.render_scale : 1.0;
+  const auto scaled = [&](int pixels) { return std::max(1, static_cast<int>(std::lround(pixels * loop.render_scale))); };
   Trails trails;
 
   const double hz = scene.world.physics_hz;
@@ -191,7 +199,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     glfwGetFramebufferSize(window, &fb_w, &fb_h);
     callbacks.scale = win_w > 0 ? static_cast<double>(fb_w) / win_w : 1.0;
     input.set_viewport(view_width(fb_w), std::max(1, fb_h));
-    renderer.resize(view_width(fb_w), std::max(1, fb_h));
+    renderer.resize(scaled(view_width(fb_w)), scaled(std::max(1, fb_h)));
 
     // Right drag orbits; middle drag or Ctrl + right drag pans (outside the panel).
     double x = 0, y = 0;
@@ -260,6 +268,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
       loop.fps = static_cast<double>(fps_frames) / (t - fps_since);
       fps_frames = 0;
       fps_since = t;
+      if (loop.auto_scale) loop.render_scale = next_render_scale(loop.render_scale, loop.fps);
     }
     loop.rtf = wall_dt > 0.0 ? sim_advanced / wall_dt : 0.0;
     frame_times.push_back(now() - t);

@@ -23,6 +23,7 @@ struct GuiOptions {
   std::string out_dir;                 ///< telemetry.csv and summary.json, as `run` writes them
   std::optional<std::uint64_t> seed;   ///< overrides the scene's
   double speed = 1.0;                  ///< real-time factor asked for
+  double render_scale = 0.0;           ///< 3D view resolution / window's, (0, 1]; 0: automatic (see LoopState)
 };
 
 /// Opens the window and runs until it is closed (or max_frames). Prints the frame rate at the

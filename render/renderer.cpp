@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 
 #ifndef DRONESIM_SOURCE_ROOT
@@ -43,13 +44,8 @@ void main() {
   gl_Position = u_view_proj * w;
 })";
 
-// Lambert + Blinn-Phong with a 3x3 PCF shadow lookup; `u_ground` switches to the grid.
-const char* kMeshFS = R"(#version 330 core
-in vec3 v_normal; in vec3 v_world; in vec4 v_light; in vec3 v_color; in float v_emissive;
-uniform vec3 u_light_dir, u_eye;
-uniform int u_ground, u_shadows;
-uniform sampler2DShadow u_shadow_map;
-out vec4 frag;
+// The 3x3 PCF shadow lookup, shared by the drones' and the ground's fragment shaders.
+const char* kShadowGlsl = R"(
 float shadow() {
   if (u_shadows == 0) return 1.0;
   vec3 p = v_light.xyz / v_light.w * 0.5 + 0.5;
@@ -60,28 +56,69 @@ float shadow() {
     for (int j = -1; j <= 1; ++j) s += texture(u_shadow_map, vec3(p.xy + vec2(i, j) * texel, p.z - 0.0015));
   return s / 9.0;
 }
+)";
+
+// Drones and markers: Lambert + Blinn-Phong, shadowed.
+const char* kMeshFSHead = R"(#version 330 core
+in vec3 v_normal; in vec3 v_world; in vec4 v_light; in vec3 v_color; in float v_emissive;
+uniform vec3 u_light_dir, u_eye;
+uniform int u_shadows;
+uniform sampler2DShadow u_shadow_map;
+out vec4 frag;
+)";
+const char* kMeshFS = R"(
 void main() {
   vec3 n = normalize(v_normal);
   vec3 to_eye = normalize(u_eye - v_world);
   if (dot(n, to_eye) < 0.0) n = -n;  // two-sided: the meshes need no consistent winding
-  vec3 base = v_color;
-  if (u_ground == 1) {
-    vec2 g = v_world.xy;
-    vec2 f1 = abs(fract(g - 0.5) - 0.5) / fwidth(g);
-    vec2 f5 = abs(fract(g / 5.0 - 0.5) - 0.5) / fwidth(g / 5.0);
-    float line = 1.0 - min(min(f1.x, f1.y), 1.0);
-    float major = 1.0 - min(min(f5.x, f5.y), 1.0);
-    base = mix(base, vec3(0.35, 0.4, 0.35), 0.45 * line);
-    base = mix(base, vec3(0.25, 0.28, 0.25), 0.6 * major);
-    float fade = clamp(length(v_world.xy - u_eye.xy) / 60.0, 0.0, 1.0);
-    base = mix(base, vec3(0.72, 0.8, 0.86), fade * fade);
-  }
   vec3 l = normalize(-u_light_dir);
   float diffuse = max(dot(n, l), 0.0);
-  float spec = u_ground == 1 ? 0.0 : pow(max(dot(n, normalize(l + to_eye)), 0.0), 32.0) * 0.25;
+  float spec = pow(max(dot(n, normalize(l + to_eye)), 0.0), 32.0) * 0.25;
   float sh = shadow();
-  vec3 lit = base * (0.35 + 0.65 * diffuse * sh) + vec3(spec * sh);
+  vec3 lit = v_color * (0.35 + 0.65 * diffuse * sh) + vec3(spec * sh);
   frag = vec4(mix(lit, v_color, v_emissive), 1.0);
+})";
+
+// The ground (z = 0, normal +z): a 1 m grid with 5 m major lines (antialiased by the screen-space
+// derivative of the position, taken once), fading into the horizon colour, lit by the sun. Only
+// fragments inside the drones' shadow footprint run the 3x3 PCF lookup (SHADOWED 1); on software
+// GL (llvmpipe) a shader runs every instruction of both sides of a branch, so the rest of the
+// ground is drawn by a variant without it (SHADOWED 0) rather than by a branch in one shader.
+const char* kGroundVS = R"(
+layout(location = 0) in vec3 a_pos;
+uniform mat4 u_view_proj, u_light_vp;
+out vec3 v_world; out vec4 v_light;
+void main() {
+  v_world = a_pos;
+  v_light = u_light_vp * vec4(a_pos, 1.0);
+  gl_Position = u_view_proj * vec4(a_pos, 1.0);
+})";
+const char* kGroundFSHead = R"(
+in vec3 v_world; in vec4 v_light;
+uniform vec3 u_eye, u_color;
+uniform float u_diffuse;  // max(dot(e_z, -light_dir), 0): the same for every ground fragment
+uniform int u_shadows;
+uniform sampler2DShadow u_shadow_map;
+out vec4 frag;
+)";
+const char* kGroundFS = R"(
+void main() {
+  vec2 g = v_world.xy;
+  vec2 w = fwidth(g);
+  vec2 f1 = abs(fract(g - 0.5) - 0.5) / w;
+  vec2 f5 = abs(fract(g / 5.0 - 0.5) - 0.5) / (w / 5.0);
+  float line = 1.0 - min(min(f1.x, f1.y), 1.0);
+  float major = 1.0 - min(min(f5.x, f5.y), 1.0);
+  vec3 base = mix(u_color, vec3(0.35, 0.4, 0.35), 0.45 * line);
+  base = mix(base, vec3(0.25, 0.28, 0.25), 0.6 * major);
+  float fade = clamp(length(v_world.xy - u_eye.xy) / 60.0, 0.0, 1.0);
+  base = mix(base, vec3(0.72, 0.8, 0.86), fade * fade);
+#if SHADOWED
+  float sh = shadow();
+#else
+  float sh = 1.0;
+#endif
+  frag = vec4(base * (0.35 + 0.65 * u_diffuse * sh), 1.0);
 })";
 
 const char* kDepthVS = R"(#version 330 core
@@ -217,6 +254,7 @@ struct Instance {
 static_assert(sizeof(Instance) == 20 * sizeof(float));
 
 constexpr double kDetailPixels = 6.0;  ///< arm length on screen below which a drone is drawn simplified
+constexpr double kShadowDetailTexels = 3.0;  ///< propeller radius in shadow-map texels below which it casts none
 
 Instance instance(const Mat4& model, const Vec3& color, float emissive) {
   Instance it{};
@@ -232,11 +270,16 @@ struct Renderer::Gpu {
   GLuint fbo = 0, color = 0, depth = 0;
   GLuint shadow_fbo = 0, shadow_tex = 0;
   GLuint mesh_prog = 0, depth_prog = 0, sky_prog = 0, line_prog = 0;
-  GLuint empty_vao = 0, line_vao = 0, line_vbo = 0, instance_vbo = 0;
-  MeshGpu body, arm, motor, prop, star, ground;
+  GLuint empty_vao = 0, line_vao = 0, line_vbo = 0, instance_vbo = 0, ground_vao = 0, ground_vbo = 0;
+  MeshGpu body, arm, motor, prop, star;
   // Uniform locations, looked up once.
-  GLint mesh_view_proj = -1, mesh_light_vp = -1, mesh_light_dir = -1, mesh_eye = -1, mesh_ground = -1,
-        mesh_shadows = -1, mesh_shadow_map = -1;
+  GLint mesh_view_proj = -1, mesh_light_vp = -1, mesh_light_dir = -1, mesh_eye = -1, mesh_shadows = -1,
+        mesh_shadow_map = -1;
+  /// The ground's two variants: [0] without shadows, [1] with the PCF lookup.
+  struct GroundProgram {
+    GLuint prog = 0;
+    GLint view_proj = -1, light_vp = -1, eye = -1, color = -1, diffuse = -1, shadows = -1, shadow_map = -1;
+  } ground[2];
   GLint depth_light_vp = -1, sky_inv_view_proj = -1, line_view_proj = -1, line_color = -1;
 };
 
@@ -263,7 +306,7 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
   glDrawBuffer(GL_NONE);
   glReadBuffer(GL_NONE);
 
-  g.mesh_prog = program(kMeshVS, kMeshFS);
+  g.mesh_prog = program(kMeshVS, (std::string(kMeshFSHead) + kShadowGlsl + kMeshFS).c_str());
   g.depth_prog = program(kDepthVS, kDepthFS);
   g.sky_prog = program(kSkyVS, kSkyFS);
   g.line_prog = program(kLineVS, kLineFS);
@@ -271,13 +314,24 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
   g.mesh_light_vp = glGetUniformLocation(g.mesh_prog, "u_light_vp");
   g.mesh_light_dir = glGetUniformLocation(g.mesh_prog, "u_light_dir");
   g.mesh_eye = glGetUniformLocation(g.mesh_prog, "u_eye");
-  g.mesh_ground = glGetUniformLocation(g.mesh_prog, "u_ground");
   g.mesh_shadows = glGetUniformLocation(g.mesh_prog, "u_shadows");
   g.mesh_shadow_map = glGetUniformLocation(g.mesh_prog, "u_shadow_map");
   g.depth_light_vp = glGetUniformLocation(g.depth_prog, "u_light_vp");
   g.sky_inv_view_proj = glGetUniformLocation(g.sky_prog, "u_inv_view_proj");
   g.line_view_proj = glGetUniformLocation(g.line_prog, "u_view_proj");
   g.line_color = glGetUniformLocation(g.line_prog, "u_color");
+  for (int shadowed = 0; shadowed < 2; ++shadowed) {
+    Gpu::GroundProgram& gp = g.ground[shadowed];
+    const std::string header = std::string("#version 330 core\n#define SHADOWED ") + (shadowed ? "1" : "0") + "\n";
+    gp.prog = program((header + kGroundVS).c_str(), (header + kGroundFSHead + kShadowGlsl + kGroundFS).c_str());
+    gp.view_proj = glGetUniformLocation(gp.prog, "u_view_proj");
+    gp.light_vp = glGetUniformLocation(gp.prog, "u_light_vp");
+    gp.eye = glGetUniformLocation(gp.prog, "u_eye");
+    gp.color = glGetUniformLocation(gp.prog, "u_color");
+    gp.diffuse = glGetUniformLocation(gp.prog, "u_diffuse");
+    gp.shadows = glGetUniformLocation(gp.prog, "u_shadows");
+    gp.shadow_map = glGetUniformLocation(gp.prog, "u_shadow_map");
+  }
 
   glGenVertexArrays(1, &g.empty_vao);
   glGenVertexArrays(1, &g.line_vao);
@@ -287,16 +341,18 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
   glGenBuffers(1, &g.instance_vbo);
+  glGenVertexArrays(1, &g.ground_vao);
+  glGenBuffers(1, &g.ground_vbo);
+  glBindVertexArray(g.ground_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, g.ground_vbo);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(0);
 
   g.body = load_mesh(mesh_dir + "/body.obj");
   g.arm = load_mesh(mesh_dir + "/arm.obj");
   g.motor = load_mesh(mesh_dir + "/motor.obj");
   g.prop = load_mesh(mesh_dir + "/propeller.obj");
   g.star = load_mesh(mesh_dir + "/star.obj");
-  // The ground: one big square at z = 0 (its grid is drawn by the shader).
-  const float s = 200.0f;
-  g.ground = upload_mesh({-s, -s, 0, 0, 0, 1, s, -s, 0, 0, 0, 1, s, s, 0, 0, 0, 1,
-                          -s, -s, 0, 0, 0, 1, s, s, 0, 0, 0, 1, -s, s, 0, 0, 0, 1});
   glBindVertexArray(0);
 }
 
@@ -329,7 +385,7 @@ void Renderer::resize(int width, int height) {
 
 Renderer::~Renderer() {
   Gpu& g = *gpu_;
-  for (MeshGpu* m : {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.ground}) {
+  for (MeshGpu* m : {&g.body, &g.arm, &g.motor, &g.prop, &g.star}) {
     glDeleteBuffers(1, &m->vbo);
     glDeleteVertexArrays(1, &m->vao);
   }
@@ -337,7 +393,9 @@ Renderer::~Renderer() {
   glDeleteBuffers(1, &g.line_vbo);
   glDeleteVertexArrays(1, &g.line_vao);
   glDeleteVertexArrays(1, &g.empty_vao);
-  for (GLuint p : {g.mesh_prog, g.depth_prog, g.sky_prog, g.line_prog}) glDeleteProgram(p);
+  glDeleteBuffers(1, &g.ground_vbo);
+  glDeleteVertexArrays(1, &g.ground_vao);
+  for (GLuint p : {g.mesh_prog, g.depth_prog, g.sky_prog, g.line_prog, g.ground[0].prog, g.ground[1].prog}) glDeleteProgram(p);
   glDeleteTextures(1, &g.shadow_tex);
   glDeleteFramebuffers(1, &g.shadow_fbo);
   glDeleteRenderbuffers(1, &g.color);
@@ -364,6 +422,36 @@ void bind_instances(const MeshGpu& mesh, GLuint buffer, std::size_t first) {
   glVertexAttribPointer(7, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(base + 19 * sizeof(float)));
   glVertexAttribDivisor(7, 1);
   glEnableVertexAttribArray(7);
+}
+
+/// The ground square [-kGroundHalf, kGroundHalf]^2 at z = 0 split into the rectangle `inner`
+/// (x0, y0, x1, y1; the shadow footprint, drawn shadowed) and the ring around it (drawn without
+/// the shadow lookup): 2 + 8 triangles, vertices shared along every edge, so the two parts meet
+/// without a crack or an overlap. Returns the vertex count of the inner part (first in `out`).
+constexpr float kGroundHalf = 200.0f;  ///< m: the ground's half width
+
+int ground_geometry(const Eigen::Vector4f& inner, std::vector<float>& out) {
+  out.clear();
+  const float h = kGroundHalf;
+  const Eigen::Vector2f o[4] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+  const Eigen::Vector2f i[4] = {{inner[0], inner[1]}, {inner[2], inner[1]}, {inner[2], inner[3]}, {inner[0], inner[3]}};
+  const auto tri = [&](const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c) {
+    out.insert(out.end(), {a.x(), a.y(), 0.0f, b.x(), b.y(), 0.0f, c.x(), c.y(), 0.0f});
+  };
+  const bool has_inner = inner[2] > inner[0] && inner[3] > inner[1];
+  if (!has_inner) {
+    tri(o[0], o[1], o[2]);
+    tri(o[0], o[2], o[3]);
+    return 0;
+  }
+  tri(i[0], i[1], i[2]);
+  tri(i[0], i[2], i[3]);
+  for (int k = 0; k < 4; ++k) {  // the trapezoid between outer edge k and inner edge k
+    const int n = (k + 1) % 4;
+    tri(o[k], o[n], i[n]);
+    tri(o[k], i[n], i[k]);
+  }
+  return 6;
 }
 
 }  // namespace
@@ -393,8 +481,10 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   const Eigen::Vector3d forward = (camera.target() - camera.eye()).normalized();
   const double focal_px = 0.5 * options_.height / std::tan(camera.fov_deg() * M_PI / 360.0);
 
-  // Instances grouped by mesh: [body][arm][motor][prop] cast shadows, then [star] (markers).
-  enum Group { kBody, kArm, kMotor, kProp, kStar, kGroups };
+  // Instances grouped by mesh: [body][arm][motor][prop] cast shadows, then [star] (markers) and
+  // the motors and propellers too small in the shadow map to cast a visible shadow.
+  enum Group { kBody, kArm, kMotor, kProp, kStar, kMotorUnshadowed, kPropUnshadowed, kGroups };
+  const double shadow_texels_per_m = options_.shadow_size / (2.0 * radius);
   std::vector<Instance> groups[kGroups];
   const std::size_t n = snap.drones.size();
   groups[kBody].reserve(n);
@@ -410,6 +500,10 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
     // and arms only (its motors and propellers would be sub-pixel); swarms stay cheap to watch.
     const double depth = std::max(Camera::kNear, (d.p_W - camera.eye()).dot(forward));
     const bool detailed = d.arm_length * focal_px / depth >= kDetailPixels;
+    // The same in the shadow map: a propeller spanning less than the PCF kernel (3 texels) leaves
+    // no shape in the shadow, so its motors and propellers are left out of the shadow pass.
+    const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
+    const int motor_group = shadow_detailed ? kMotor : kMotorUnshadowed, prop_group = shadow_detailed ? kProp : kPropUnshadowed;
     for (int r = 0; r < 4; ++r) {
       const Vec3 rp = d.rotor_positions.col(r).cast<float>();
       const float yaw = std::atan2(rp.y(), rp.x());
@@ -418,12 +512,12 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
       groups[kArm].push_back(instance(transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f));
       if (!detailed) continue;
       const Vec3 pod = p + R * rp;
-      groups[kMotor].push_back(instance(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f));
+      groups[motor_group].push_back(instance(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f));
       const float angle = static_cast<float>(std::fmod(d.rotor_angles[r], 2.0 * M_PI));
       const Eigen::Matrix3f Rp = R * Eigen::AngleAxisf(angle, Vec3::UnitZ()).toRotationMatrix();
       const float pr = static_cast<float>(d.prop_radius);
       const Vec3 prop_colour = d.spins[r] > 0 ? Vec3(0.08f, 0.08f, 0.1f) : Vec3(0.85f, 0.85f, 0.88f);
-      groups[kProp].push_back(instance(transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f));
+      groups[prop_group].push_back(instance(transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f));
     }
     if (look.targets) {
       // The star stands upright and turns to face the camera; waypoints get smaller ones.
@@ -438,7 +532,7 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
       for (const Eigen::Vector3d& w : d.waypoints) star(w, 0.6f, Vec3(1.0f, 0.7f, 0.3f));
     }
   }
-  const MeshGpu* meshes[kGroups] = {&g.body, &g.arm, &g.motor, &g.prop, &g.star};
+  const MeshGpu* meshes[kGroups] = {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.motor, &g.prop};
   // One buffer for every instance, plus the ground's identity instance at the end.
   std::size_t offsets[kGroups + 1];
   std::vector<Instance> all;
@@ -448,7 +542,6 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
     all.insert(all.end(), groups[k].begin(), groups[k].end());
   }
   offsets[kGroups] = all.size();
-  all.push_back(instance(Mat4::Identity(), Vec3(0.62f, 0.68f, 0.6f), 0.0f));
   glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(Instance)), all.data(), GL_STREAM_DRAW);
   const auto draw_group = [&](int k) {
@@ -463,7 +556,9 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   glDisable(GL_SCISSOR_TEST);
 
   // Shadow pass: markers cast no shadow.
-  if (look.shadows) {
+  // Profiling: DRONESIM_SKIP_PASSES with s (shadow map), g (ground), d (drones) leaves them out.
+  static const char* skip = std::getenv("DRONESIM_SKIP_PASSES") ? std::getenv("DRONESIM_SKIP_PASSES") : "";
+  if (look.shadows && !strchr(skip, 's')) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
     glViewport(0, 0, options_.shadow_size, options_.shadow_size);
     glClear(GL_DEPTH_BUFFER_BIT);
@@ -478,23 +573,61 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   glClearColor(0.8f, 0.86f, 0.92f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
+
+  if (snap.ground && !strchr(skip, 'g')) {
+    // The drones' shadow footprint on z = 0: each drone's bounding sphere carried down the light
+    // direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach (two
+    // shadow-map texels) plus a margin. Outside it the shadow map holds only the cleared depth,
+    // so the lookup would return 1 exactly: the cheap variant draws the same pixels.
+    Eigen::Vector4f inner(1.0f, 1.0f, -1.0f, -1.0f);  // empty
+    if (look.shadows && n > 0) {
+      const float reach = 3.0f * 2.0f * radius / static_cast<float>(options_.shadow_size) + 0.05f;
+      Eigen::Vector2f lo2 = Eigen::Vector2f::Constant(1e9f), hi2 = Eigen::Vector2f::Constant(-1e9f);
+      for (const DroneSnapshot& d : snap.drones) {
+        const Vec3 p = d.p_W.cast<float>();
+        const float r = static_cast<float>(1.5 * d.arm_length + d.prop_radius) / std::abs(light_dir.z()) + reach;
+        const Eigen::Vector2f c = p.head<2>() + light_dir.head<2>() * (p.z() / -light_dir.z());
+        lo2 = lo2.cwiseMin(c - Eigen::Vector2f::Constant(r));
+        hi2 = hi2.cwiseMax(c + Eigen::Vector2f::Constant(r));
+      }
+      const float edge = kGroundHalf - 1e-3f;
+      inner << std::clamp(lo2.x(), -edge, edge), std::clamp(lo2.y(), -edge, edge), std::clamp(hi2.x(), -edge, edge),
+          std::clamp(hi2.y(), -edge, edge);
+    }
+    std::vector<float>& verts = ground_scratch_;
+    const int inner_count = ground_geometry(inner, verts);
+    glBindVertexArray(g.ground_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.ground_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(float)), verts.data(), GL_STREAM_DRAW);
+    const float diffuse = std::max(-light_dir.z(), 0.0f);
+    const Vec3 ground_colour(0.62f, 0.68f, 0.6f);
+    for (int shadowed = 0; shadowed < 2; ++shadowed) {
+      const Gpu::GroundProgram& gp = g.ground[shadowed];
+      const GLint first = shadowed ? 0 : inner_count;
+      const GLsizei count = shadowed ? inner_count : static_cast<GLsizei>(verts.size() / 3) - inner_count;
+      if (count == 0) continue;
+      glUseProgram(gp.prog);
+      glUniformMatrix4fv(gp.view_proj, 1, GL_FALSE, view_proj.data());
+      glUniformMatrix4fv(gp.light_vp, 1, GL_FALSE, light_vp.data());
+      glUniform3fv(gp.eye, 1, eye.data());
+      glUniform3fv(gp.color, 1, ground_colour.data());
+      glUniform1f(gp.diffuse, diffuse);
+      glUniform1i(gp.shadows, 1);
+      glUniform1i(gp.shadow_map, 0);
+      glDrawArrays(GL_TRIANGLES, first, count);
+    }
+  }
+
   glUseProgram(g.mesh_prog);
   glUniformMatrix4fv(g.mesh_view_proj, 1, GL_FALSE, view_proj.data());
   glUniformMatrix4fv(g.mesh_light_vp, 1, GL_FALSE, light_vp.data());
   glUniform3fv(g.mesh_light_dir, 1, light_dir.data());
   glUniform3fv(g.mesh_eye, 1, eye.data());
   glUniform1i(g.mesh_shadows, look.shadows ? 1 : 0);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
   glUniform1i(g.mesh_shadow_map, 0);
-
-  if (snap.ground) {
-    glUniform1i(g.mesh_ground, 1);
-    bind_instances(g.ground, g.instance_vbo, offsets[kGroups]);
-    glDrawArraysInstanced(GL_TRIANGLES, 0, g.ground.count, 1);
-  }
-  glUniform1i(g.mesh_ground, 0);
-  for (int k = 0; k < kGroups; ++k) draw_group(k);
+  if (!strchr(skip, 'd')) for (int k = 0; k < kGroups; ++k) draw_group(k);
 
   // The sky last, behind everything: its fragments run only where the depth buffer is empty.
   glUseProgram(g.sky_prog);
@@ -577,7 +710,9 @@ void Renderer::bind_framebuffer() const {
 void Renderer::blit_to_window(int width, int height) const {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, gpu_->fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  glBlitFramebuffer(0, 0, options_.width, options_.height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  // Scaled (the window's render scale), bilinear; at the same size, an exact copy.
+  const bool same = width == options_.width && height == options_.height;
+  glBlitFramebuffer(0, 0, options_.width, options_.height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, same ? GL_NEAREST : GL_LINEAR);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 

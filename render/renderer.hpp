@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "engine/snapshot.hpp"
 #include "engine/world.hpp"
@@ -38,7 +39,8 @@ class Renderer {
   Image read_back() const;
   /// Binds the framebuffer and sets the viewport to it (for drawing an overlay).
   void bind_framebuffer() const;
-  /// Copies the framebuffer to the window's default framebuffer (width x height pixels).
+  /// Copies the framebuffer to the window's default framebuffer (width x height pixels),
+  /// scaling it bilinearly if the sizes differ.
   void blit_to_window(int width, int height) const;
   /// New framebuffer size, pixels.
   void resize(int width, int height);
@@ -56,6 +58,7 @@ class Renderer {
   RenderOptions options_;
   std::unique_ptr<Gpu> gpu_;
   Trails trails_;
+  std::vector<float> ground_scratch_;  ///< the ground's vertices, rebuilt each frame
 };
 
 /// Folder holding the meshes: $DRONESIM_ASSETS/meshes, else the source tree's assets/meshes.

@@ -369,6 +369,7 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"UnknownCommand", "", "", "command-line:1:1: runn: unknown command", {}, "runn {scene}"},
         Hostile{"NoScene", "", "", "command-line:1:1: scene: scene is required", {}, "run"},
         Hostile{"GuiSpeedOutOfRange", "", "", "--speed: must be between 0.1 and 10", {}, "gui {scene} --speed 50"},
+        Hostile{"GuiRenderScaleOutOfRange", "", "", "--render-scale: must be between 0.25 and 1", {}, "gui {scene} --render-scale 2"},
         Hostile{"GuiScreenshotWithoutFrames", "", "", "--screenshot: needs --max-frames", {}, "gui {scene} --screenshot {dir}/s.png"},
         Hostile{"TuneUnknownDrone", "", "", "--drone: no drone named 'nope'", {}, "tune {scene} --drone nope"},
         Hostile{"TuneBadAxis", "", "", "--axis: expected x, y or z", {}, "tune {scene} --axis w"},

@@ -4,6 +4,7 @@
 // xvfb-run or xdotool is a failure (tools/setup.sh installs both).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "golden.hpp"
 #include "gui/interaction.hpp"
 #include "gui/overlay.hpp"
+#include "gui/panel.hpp"
 #include "render/capture.hpp"
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"
@@ -85,6 +87,40 @@ TEST(Cli, GuiOverlayFramesShowThePanel) {
     for (int x = first.width - 300; x < first.width; ++x) dark += first.at(x, y)[0] < 70 ? 1 : 0;
   }
   EXPECT_GT(dark, 300L * first.height / 2);
+}
+
+TEST(RenderScale, FollowsTheFrameRateTowardsTheTarget) {
+  // Under 0.9 of the target the scale falls with the square root of the shortfall (the cost
+  // follows the pixel count), in 0.05 steps; over 1.5 of it, it climbs back by one step; never
+  // under kMinScale nor over 1; a frame rate not yet measured changes nothing.
+  const double target = LoopState::kTargetFps;
+  EXPECT_DOUBLE_EQ(next_render_scale(1.0, target), 1.0);
+  EXPECT_NEAR(next_render_scale(1.0, 0.64 * target), 0.8, 1e-12);  // sqrt(0.64) = 0.8
+  EXPECT_NEAR(next_render_scale(0.8, 2.0 * target), 0.85, 1e-12);
+  EXPECT_DOUBLE_EQ(next_render_scale(1.0, 2.0 * target), 1.0);
+  EXPECT_DOUBLE_EQ(next_render_scale(0.6, 0.1 * target), LoopState::kMinScale);
+  EXPECT_DOUBLE_EQ(next_render_scale(0.7, 0.0), 0.7);
+  const double s = next_render_scale(1.0, 0.5 * target);
+  EXPECT_NEAR(s / 0.05, std::round(s / 0.05), 1e-9);
+}
+
+TEST(Window, ScaledViewStillFillsTheWindow) {
+  // --render-scale 0.5: the 3D view is drawn at half the resolution and scaled up to the window.
+  ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
+  test::TempDir dir("window_scaled");
+  const std::string shot = dir.str() + "/window.png";
+  const std::string cmd = "timeout 300 xvfb-run -a -n 93 -s '-screen 0 1280x800x24' " + std::string(DRONESIM_BINARY) +
+                          " gui --max-frames 20 --render-scale 0.5 --screenshot " + shot + " > " + dir.str() + "/log.txt 2>&1";
+  ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
+  const Image img = read_png(shot);
+  ASSERT_EQ(img.width, 1280);
+  // The view's sky at the top left and the ground at the bottom left are both drawn (not the
+  // window's dark clear colour): the half-size image reached the whole view.
+  const auto brightness = [&](int x, int y) { const auto* p = img.at(x, y); return p[0] + p[1] + p[2]; };
+  EXPECT_GT(brightness(10, 10), 300);
+  EXPECT_GT(brightness(10, 790), 300);
+  EXPECT_GT(brightness(800, 790), 300);
+  EXPECT_GT(not_blank(img), 0.3);
 }
 
 TEST(Window, RunsUnderXvfbAndItsScreenshotIsNotBlank) {
