@@ -159,3 +159,34 @@ TEST(AttitudeFromForce, PointsBodyZAlongTheForceAndHonoursTheTiltLimit) {
   EXPECT_NEAR(std::acos(capped(2, 2)), 0.5, 1e-12);
   EXPECT_NEAR(capped(0, 2), capped(1, 2), 1e-12);
 }
+
+TEST(VerticalPriority, KeepsTheVerticalForceAndCutsTheHorizontalToTheTiltCone) {
+  const double tilt = 0.6, f_max = 40.0, m_g = 9.81;
+  // Inside the cone: unchanged
+  const ThrustLimit inside = limit_thrust_vector(Eigen::Vector3d(2.0, 1.0, m_g), tilt, f_max, 0.1 * m_g);
+  EXPECT_EQ(inside.f_W, Eigen::Vector3d(2.0, 1.0, m_g));
+  EXPECT_FALSE(inside.horizontal_limited);
+  EXPECT_FALSE(inside.vertical_limited);
+  // A far move's demand: f_z kept, |f_h| = f_z tan(tilt) in the demand's direction, so that
+  // the force's angle from vertical is exactly the limit (projecting it instead would climb)
+  const ThrustLimit far = limit_thrust_vector(Eigen::Vector3d(30.0, 40.0, m_g), tilt, f_max, 0.1 * m_g);
+  EXPECT_DOUBLE_EQ(far.f_W.z(), m_g);
+  EXPECT_NEAR(far.f_W.head<2>().norm(), m_g * std::tan(tilt), 1e-12);
+  EXPECT_NEAR(far.f_W.x() / far.f_W.y(), 0.75, 1e-12);
+  EXPECT_NEAR(std::acos(far.f_W.normalized().z()), tilt, 1e-12);
+  EXPECT_TRUE(far.horizontal_limited);
+  EXPECT_FALSE(far.vertical_limited);
+  // The thrust for that force at the capped attitude puts exactly f_z upwards
+  const PositionController pc(VehicleParams{}, PositionGains{});
+  const Eigen::Matrix3d R = attitude_from_force(far.f_W, 0.0, tilt);
+  EXPECT_NEAR(pc.thrust_for(far.f_W, R) * R(2, 2), m_g, 1e-9);
+  // More vertical force than the rotors have: a horizontal margin is kept (0.5 f_max, or the
+  // demand if less), the vertical part takes the rest, and the limit is reported
+  const ThrustLimit climb = limit_thrust_vector(Eigen::Vector3d(3.0, 0.0, 60.0), tilt, f_max, 0.1 * m_g);
+  EXPECT_TRUE(climb.vertical_limited);
+  EXPECT_NEAR(climb.f_W.z(), std::sqrt(f_max * f_max - 9.0), 1e-12);
+  EXPECT_NEAR(climb.f_W.x(), 3.0, 1e-12);
+  const ThrustLimit climb_far = limit_thrust_vector(Eigen::Vector3d(100.0, 0.0, 60.0), tilt, f_max, 0.1 * m_g);
+  EXPECT_NEAR(climb_far.f_W.z(), std::sqrt(0.75) * f_max, 1e-12);
+  EXPECT_NEAR(climb_far.f_W.norm(), f_max, 1e-9);  // the horizontal part gets the margin, all of it
+}
