@@ -28,6 +28,15 @@ namespace {
 
 volatile std::sig_atomic_t g_signal = 0;  ///< the signal that asked the run to stop
 
+/// SIGINT and SIGTERM only record themselves in g_signal; `run` and `gui` stop at the next tick.
+void install_stop_signals() {
+  struct sigaction action {};
+  action.sa_handler = [](int sig) { g_signal = sig; };
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
 int run_command(const dronesim::cli::Invocation& inv) {
   const dronesim::cli::RunArgs& args = inv.run;
   dronesim::RenderOptions render;
@@ -83,11 +92,7 @@ int run_command(const dronesim::cli::Invocation& inv) {
     }
   };
   // SIGINT / SIGTERM: stop at the next tick, write complete files, exit 128 + signal.
-  struct sigaction action {};
-  action.sa_handler = [](int sig) { g_signal = sig; };
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  install_stop_signals();
   opt.interrupted = [] { return g_signal != 0; };
   const dronesim::RunSummary s = dronesim::run_scene(scene, opt);
   int crashed = 0;
@@ -178,7 +183,16 @@ int main(int argc, char** argv) {
         const std::string file = inv.gui.scene.empty() ? std::string(DRONESIM_SOURCE_ROOT) + "/scenes/click_demo.yaml" : inv.gui.scene;
         const dronesim::Scene scene = dronesim::load_scene(file);
         dronesim::check_budget(scene, dronesim::estimate_cost(scene, 0.0, false), dronesim::RunBudget{});
-        return dronesim::run_window(scene, o);
+        // SIGINT / SIGTERM as for `run`: the window closes at the next frame, the files are
+        // completed up to that tick, exit 128 + signal.
+        install_stop_signals();
+        o.interrupted = [] { return g_signal != 0; };
+        const int rc = dronesim::run_window(scene, o);
+        if (g_signal != 0) {
+          std::fprintf(stderr, "dronesim: interrupted; the files hold the run up to then\n");
+          return 128 + g_signal;
+        }
+        return rc;
       }
       case Command::run: return run_command(inv);
       case Command::tune: return tune_command(inv);

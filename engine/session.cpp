@@ -97,7 +97,11 @@ void Session::apply(const Command& command) {
           w.reset();
           for (ctrl::MetricsAccumulator& m : metrics_) m = ctrl::MetricsAccumulator{};
           separation_ = SeparationTracker{};
-          if (telemetry_) telemetry_->restart();
+          if (telemetry_) {
+            telemetry_->restart();
+            // Said, not silent: the files held the run so far, and it is gone.
+            messages_.push_back("reset: " + options_.out_dir + "/telemetry.csv starts again (the run so far is discarded)");
+          }
           log();
         }
       },

@@ -192,7 +192,12 @@ int run_window(const Scene& scene, const GuiOptions& options) {
   double prev_x = 0, prev_y = 0;
   glfwGetCursorPos(window, &prev_x, &prev_y);
   const double start = now();
+  bool interrupted = false;
   while (!glfwWindowShouldClose(window) && !loop.quit && (options.max_frames < 0 || frames < options.max_frames)) {
+    if (options.interrupted && options.interrupted()) {
+      interrupted = true;
+      break;
+    }
     glfwPollEvents();
     int win_w = 0, win_h = 0;
     glfwGetWindowSize(window, &win_w, &win_h);
@@ -279,7 +284,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
   }
   const double elapsed = now() - start;
   input.close_recording();
-  session.finish();
+  session.finish(interrupted);
 
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -24,6 +25,9 @@ struct GuiOptions {
   std::optional<std::uint64_t> seed;   ///< overrides the scene's
   double speed = 1.0;                  ///< real-time factor asked for
   double render_scale = 0.0;           ///< 3D view resolution / window's, (0, 1]; 0: automatic (see LoopState)
+  /// Asked once per frame: true ends the run as an interrupted one (SIGINT / SIGTERM in the app):
+  /// the files are completed up to that tick and the summary says "interrupted": true.
+  std::function<bool()> interrupted;
 };
 
 /// Opens the window and runs until it is closed (or max_frames). Prints the frame rate at the

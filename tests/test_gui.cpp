@@ -4,6 +4,7 @@
 // xvfb-run or xdotool is a failure (tools/setup.sh installs both).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -121,6 +122,33 @@ TEST(Window, ScaledViewStillFillsTheWindow) {
   EXPECT_GT(brightness(10, 790), 300);
   EXPECT_GT(brightness(800, 790), 300);
   EXPECT_GT(not_blank(img), 0.3);
+}
+
+TEST(Window, SigintAndSigtermCompleteTheFiles) {
+  // `gui --out DIR` handles both signals as `run` does: the window closes at the next frame,
+  // telemetry.csv and summary.json are complete ("interrupted": true), no .tmp is left, and the
+  // exit status is 128 + the signal.
+  ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
+  int display = 95;
+  for (const auto& [name, number] : {std::pair<const char*, int>{"INT", 2}, {"TERM", 15}}) {
+    SCOPED_TRACE(name);
+    test::TempDir dir(std::string("window_sig") + name);
+    const std::string out = dir.str() + "/out";
+    const std::string script = dir.write("go.sh", std::string(DRONESIM_BINARY) + " gui --out " + out + " > " + dir.str() +
+                                                      "/log.txt 2>&1 &\npid=$!\nsleep 4\nkill -" + name +
+                                                      " $pid\nwait $pid\necho $? > " + dir.str() + "/rc\n");
+    const std::string cmd = "timeout 300 xvfb-run -a -n " + std::to_string(display++) + " -s '-screen 0 1280x800x24' sh " + script;
+    ASSERT_EQ(shell(cmd), 0);
+    EXPECT_EQ(std::stoi(test::read_file(dir.str() + "/rc")), 128 + number) << test::read_file(dir.str() + "/log.txt");
+    const std::string summary = test::read_file(out + "/summary.json");
+    EXPECT_NE(summary.find("\"interrupted\": true"), std::string::npos) << summary;
+    const std::string telemetry = test::read_file(out + "/telemetry.csv");
+    EXPECT_EQ(telemetry.rfind("t,drone,", 0), 0u);
+    EXPECT_GT(std::count(telemetry.begin(), telemetry.end(), '\n'), 100);  // rows, not only the header
+    for (const auto& entry : std::filesystem::directory_iterator(out)) {
+      EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+    }
+  }
 }
 
 TEST(Window, RunsUnderXvfbAndItsScreenshotIsNotBlank) {

@@ -193,6 +193,10 @@ TEST(Session, ResetStartsTheTelemetryAndSummaryAgain) {
   EXPECT_EQ(rows.find("\n1,"), std::string::npos);  // no row from t = 1 s, before the reset
   EXPECT_EQ(after_reset.swarm.min_separation_m, first.swarm.min_separation_m);
   EXPECT_EQ(after_reset.drones[0].tracking.max_error, first.drones[0].tracking.max_error);
+  // AND the reset said that the files started again (the window shows it; it was silent)
+  ASSERT_EQ(reset.messages().size(), 1u);
+  EXPECT_NE(reset.messages()[0].find("telemetry.csv starts again"), std::string::npos) << reset.messages()[0];
+  EXPECT_TRUE(fresh.messages().empty());
 }
 
 TEST(Session, PauseStopsTimeAndSingleStepAdvancesOneTick) {
