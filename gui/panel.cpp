@@ -380,9 +380,16 @@ void Panel::metrics_section(std::size_t f, LoopState& loop) {
   show("overshoot", m.overshoot_pct, "%");
   show("rise", m.rise_time_s, "s");
   show("settling (2%)", m.settling_time_s, "s");
-  show("steady error", m.steady_state_error, "m");
+  // Until the step has settled there is no steady error yet: the error now is shown instead.
+  if (std::isfinite(m.settling_time_s)) show("steady error", m.steady_state_error, "m");
+  else show("error now", (d.quad->state().p_W - d.setpoint.p_W).norm(), "m");
   if (loop.fps > 0.0) {
-    ImGui::Text("t = %.2f s   %.0f fps   %.2fx real time%s", s.world().time(), loop.fps, loop.rtf, s.paused() ? "   PAUSED" : "");
+    if (s.paused()) {
+      // Paused, a single step (.) must show: the time to the tick.
+      ImGui::Text("t = %.3f s (tick %ld)   %.0f fps   PAUSED", s.world().time(), s.ticks(), loop.fps);
+    } else {
+      ImGui::Text("t = %.2f s   %.0f fps   %.2fx real time", s.world().time(), loop.fps, loop.rtf);
+    }
     // The 3D view's resolution (the panel stays at the window's): automatic on software GL.
     float scale = static_cast<float>(loop.render_scale);
     ImGui::SetNextItemWidth(160.0f);

@@ -186,7 +186,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
   Trails trails;
 
   const double hz = scene.world.physics_hz;
-  double last = now(), ticks_due = 0.0, fps_since = last;
+  double last = now(), ticks_due = 0.0, fps_since = last, sim_since = session.world().time();
   long frames = 0, fps_frames = 0;
   std::vector<double> frame_times;
   double prev_x = 0, prev_y = 0;
@@ -227,7 +227,6 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     const double wall_dt = std::min(0.1, t - last);
     last = t;
     const double budget_end = t + (loop.as_fast_as_possible ? 0.014 : 0.05);
-    const long before = session.ticks();
     if (session.paused()) {
       session.step();  // applies what was asked (resume, a single step) and nothing else
       ticks_due = 0.0;
@@ -245,7 +244,6 @@ int run_window(const Scene& scene, const GuiOptions& options) {
       }
       if (session.paused()) ticks_due = 0.0;
     }
-    const double sim_advanced = static_cast<double>(session.ticks() - before) / hz;
 
     // Draw: the 3D view into the renderer's framebuffer, copied to the window; the panel over it.
     Snapshot snap = take_snapshot(session.world());
@@ -271,11 +269,15 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     ++fps_frames;
     if (t - fps_since >= 0.5) {
       loop.fps = static_cast<double>(fps_frames) / (t - fps_since);
+      // Simulated over wall time across the same half second, uncapped: the pacing's 0.1 s cap
+      // on a frame's time made a slow frame look like real time (1.00x shown at 0.26x).
+      const double sim_now = session.world().time();
+      if (sim_now >= sim_since) loop.rtf = (sim_now - sim_since) / (t - fps_since);
+      sim_since = sim_now;  // (after a reset time went back: the next window measures again)
       fps_frames = 0;
       fps_since = t;
       if (loop.auto_scale) loop.render_scale = next_render_scale(loop.render_scale, loop.fps);
     }
-    loop.rtf = wall_dt > 0.0 ? sim_advanced / wall_dt : 0.0;
     frame_times.push_back(now() - t);
     if (options.max_frames > 0 && frames == options.max_frames && !options.screenshot.empty()) {
       write_png(options.screenshot, read_window(fb_w, fb_h));
@@ -292,9 +294,10 @@ int run_window(const Scene& scene, const GuiOptions& options) {
 
   std::sort(frame_times.begin(), frame_times.end());
   const double median = frame_times.empty() ? 0.0 : frame_times[frame_times.size() / 2];
-  std::printf("%s: %ld frames in %.2f s: %.1f fps (median frame %.1f ms, %zu drones, %dx%d), %.3f s simulated\n",
+  std::printf("%s: %ld frames in %.2f s: %.1f fps (median frame %.1f ms, %zu drones, %dx%d), %.3f s simulated; "
+              "the panel's last real-time figure %.2fx\n",
               scene.name.c_str(), frames, elapsed, static_cast<double>(frames) / std::max(1e-9, elapsed), 1e3 * median,
-              session.world().size(), fb_w, fb_h, session.world().time());
+              session.world().size(), fb_w, fb_h, session.world().time(), loop.rtf);
   return 0;
 }
 

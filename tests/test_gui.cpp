@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -149,6 +150,30 @@ TEST(Window, SigintAndSigtermCompleteTheFiles) {
       EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
     }
   }
+}
+
+TEST(Window, RealTimeFigureIsSimulatedOverWallTime) {
+  // 1000 drones: frames of about a quarter second, the simulation well below real time. The
+  // panel's figure must agree with the session's own clock over the run (simulated seconds over
+  // elapsed ones, printed at exit); with the old 0.1 s cap on a frame's time it read about 1x.
+  ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
+  test::TempDir dir("window_rtf");
+  const std::string cmd = "timeout 300 xvfb-run -a -n 97 -s '-screen 0 1280x800x24' " + std::string(DRONESIM_BINARY) + " gui " +
+                          test::source_path("scenes/swarm_1000.yaml") + " --max-frames 30 > " + dir.str() + "/log.txt 2>&1";
+  ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
+  const std::string log = test::read_file(dir.str() + "/log.txt");
+  double elapsed = 0, simulated = 0, panel = 0;
+  const auto at = log.find("frames in ");
+  ASSERT_NE(at, std::string::npos) << log;
+  ASSERT_EQ(std::sscanf(log.c_str() + at, "frames in %lf s", &elapsed), 1) << log;
+  const auto sim = log.find(" s simulated"), fig = log.find("real-time figure ");
+  ASSERT_NE(sim, std::string::npos);
+  ASSERT_NE(fig, std::string::npos);
+  simulated = std::stod(log.substr(log.rfind(' ', sim - 1) + 1));
+  panel = std::stod(log.substr(fig + 17));
+  const double overall = simulated / elapsed;
+  EXPECT_LT(overall, 0.8) << log;  // the case means something: slower than real time
+  EXPECT_NEAR(panel, overall, 0.3 * overall) << log;
 }
 
 TEST(Window, RunsUnderXvfbAndItsScreenshotIsNotBlank) {
