@@ -36,6 +36,9 @@ Interaction::Interaction(Session& session, int width, int height)
     : session_(&session), width_(width), height_(height), selected_(session.world().size(), 0) {
   if (!selected_.empty()) selected_[0] = 1;
   configs_.resize(session.world().size());
+  for (const DroneDesc& d : session.scene().drones) {
+    extent_ = std::max({extent_, d.init.p_W.head<2>().norm(), d.target.head<2>().norm(), d.init.p_W.z(), d.target.z()});
+  }
   refresh();
 }
 
@@ -71,7 +74,12 @@ Camera Interaction::camera(const Snapshot& snapshot) const {
       target /= static_cast<double>(sel.size());
     }
   }
-  const Eigen::Vector3d dir(std::cos(pitch_) * std::cos(yaw_), std::cos(pitch_) * std::sin(yaw_), std::sin(pitch_));
+  // Over a ground the eye stays above it, whatever the orbit and the followed drone's height.
+  double pitch = pitch_;
+  if (w.scene().world.ground) {
+    pitch = std::max(pitch, std::asin(std::clamp((kMinEyeHeight - target.z()) / distance_, -1.0, 1.0)));
+  }
+  const Eigen::Vector3d dir(std::cos(pitch) * std::cos(yaw_), std::cos(pitch) * std::sin(yaw_), std::sin(pitch));
   return Camera(target + distance_ * dir, target, session_->scene().camera.fov_deg, width_, height_);
 }
 
@@ -88,9 +96,11 @@ void Interaction::user_camera() {
 
 void Interaction::drag(const InputEvent& e) {
   user_camera();
+  const bool ground = session_->scene().world.ground;
   if (e.button == 1) {
-    yaw_ -= 0.008 * e.delta.x();
-    pitch_ = std::clamp(pitch_ + 0.008 * e.delta.y(), -1.45, 1.45);
+    yaw_ -= kOrbitRadPerPixel * e.delta.x();
+    // Over a ground, no lower than level (the eye stays above it: see camera()).
+    pitch_ = std::clamp(pitch_ + kOrbitRadPerPixel * e.delta.y(), ground ? 0.0 : -kMaxPitch, kMaxPitch);
     return;
   }
   // Pan in the view plane, so that the point under the cursor stays under it at the look-at depth.
@@ -101,11 +111,21 @@ void Interaction::drag(const InputEvent& e) {
   const double metres_per_pixel = 2.0 * distance_ * std::tan(c.fov_deg() * M_PI / 360.0) / height_;
   if (follow_) follow_ = false;
   look_at_ = c.target() + metres_per_pixel * (-e.delta.x() * right + e.delta.y() * up);
+  // The look-at point stays on or above the ground and within a few extents of the scene, so a
+  // pan cannot lose the view in the fog or under the floor.
+  if (ground) look_at_.z() = std::max(look_at_.z(), 0.0);
+  const double reach = 4.0 * extent_;
+  if (look_at_.head<2>().norm() > reach) look_at_.head<2>() *= reach / look_at_.head<2>().norm();
+}
+
+void Interaction::reset_view() {
+  user_camera_ = false;
+  follow_ = false;
 }
 
 void Interaction::wheel(double notches) {
   user_camera();
-  distance_ = std::clamp(distance_ * std::pow(0.88, notches), 0.2, 500.0);
+  distance_ = std::clamp(distance_ * std::pow(kZoomPerNotch, notches), kMinDistance, 20.0 * extent_);
 }
 
 std::string Interaction::handle(InputEvent e) {
@@ -119,6 +139,7 @@ std::string Interaction::handle(InputEvent e) {
         e.camera = CameraPose{c.eye(), c.target(), c.fov_deg(), c.width(), c.height()};
       }
       why = click(e);
+      clicked_ = true;
       break;
     case InputEvent::Kind::drag: drag(e); return {};
     case InputEvent::Kind::wheel: wheel(e.wheel); return {};
@@ -228,6 +249,10 @@ std::string Interaction::key(const std::string& name) {
   } else if (name == "f") {
     user_camera();
     follow_ = !follow_;
+  } else if (name == "v") {
+    reset_view();
+  } else if (name == "f1") {
+    help_ = !help_;
   } else if (name == "g") {
     ground_picking_ = !ground_picking_;
   } else if (name == "a") {

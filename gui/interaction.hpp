@@ -50,6 +50,19 @@ class Interaction final : public TickListener {
   void set_viewport(int width, int height);
   bool ground_picking() const { return ground_picking_; }
   bool following() const { return follow_; }
+  /// The F1 (or H) overlay listing every key and mouse action is shown.
+  bool help_shown() const { return help_; }
+  /// A person has clicked in the view (the start-up hint then goes).
+  bool clicked() const { return clicked_; }
+  /// Half the size of what the scene holds (drones' starts, targets), m, at least kMinExtent:
+  /// the camera's limits scale with it, as MuJoCo's do with the model's extent.
+  double scene_extent() const { return extent_; }
+  static constexpr double kMinExtent = 5.0;            ///< m
+  static constexpr double kMinEyeHeight = 0.05;        ///< m above the ground: never under it
+  static constexpr double kOrbitRadPerPixel = 0.008;   ///< rad per pixel of right drag
+  static constexpr double kMaxPitch = 1.45;            ///< rad: short of straight down, where yaw is undefined
+  static constexpr double kZoomPerNotch = 0.88;        ///< distance factor per wheel notch
+  static constexpr double kMinDistance = 0.2;          ///< m
   const std::string& last_error() const { return last_error_; }
   /// The configuration the panel shows for drone i: the last one it asked for that the world took.
   const ctrl::ControllerConfig& config(std::size_t i) {
@@ -70,6 +83,7 @@ class Interaction final : public TickListener {
   void drag(const InputEvent& e);
   void wheel(double notches);
   void user_camera();  ///< takes over the view from the scene camera
+  void reset_view();   ///< back to the scene's camera (key v)
   void record(const InputEvent& e);
   void refresh();  ///< when stale, reads targets, queues, configurations and wind back from the world
   int drone_index(const std::string& name) const { return session_->scene().drone_index(name); }
@@ -85,6 +99,9 @@ class Interaction final : public TickListener {
   bool paused_ = false;          ///< what the last pause toggle asked for
   bool ground_picking_ = false;
   bool follow_ = false;
+  bool help_ = false;
+  bool clicked_ = false;
+  double extent_ = kMinExtent;
   // User camera: orbit about `look_at_` at `distance_`, angles in rad (z up).
   bool user_camera_ = false;
   Eigen::Vector3d look_at_ = Eigen::Vector3d::Zero();

@@ -464,22 +464,59 @@ void Panel::poles_section(std::size_t f) {
   ImGui::TextDisabled("linearised at hover, loops taken continuous");
 }
 
+namespace {
+
+/// Every mouse action and key of the window: the panel's "Mouse and keys" and the F1 overlay.
+const char* const kKeyHelp[][2] = {{"left click", "target for the selection (or select the drone under it)"},
+                                   {"shift + left click", "append a waypoint"},
+                                   {"right drag", "orbit"},
+                                   {"middle drag, ctrl + right drag", "pan"},
+                                   {"wheel", "zoom"},
+                                   {"F", "follow the selection"},
+                                   {"V", "reset the view to the scene's camera"},
+                                   {"G", "click picks the ground / the target plane"},
+                                   {"Space", "pause / resume"},
+                                   {". (period)", "single step while paused"},
+                                   {"R", "reset"},
+                                   {"P", "push the selection"},
+                                   {"A", "select all"},
+                                   {"Tab", "select the next drone"},
+                                   {"F1 / H", "this help"},
+                                   {"Esc", "quit"}};
+
+}  // namespace
+
+void Panel::view_overlay(int view_width) {
+  // The one-line hint, whether the camera follows, and the F1 help, over the 3D view's top left.
+  ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(in_->help_shown() ? 0.85f : 0.45f);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(static_cast<float>(view_width) - 20.0f, 10000.0f));
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
+  if (in_->clicked() && !in_->help_shown() && !in_->following()) return;  // nothing to say
+  ImGui::Begin("##view", nullptr, flags);
+  if (in_->help_shown()) {
+    ImGui::TextUnformatted("Mouse and keys (F1 or H to close)");
+    if (ImGui::BeginTable("help", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+      for (const auto& r : kKeyHelp) {
+        ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(0);
+        ImGui::TextUnformatted(r[0]);
+        ImGui::TableSetColumnIndex(1);
+        ImGui::TextUnformatted(r[1]);
+      }
+      ImGui::EndTable();
+    }
+  } else if (!in_->clicked()) {
+    ImGui::TextUnformatted("Click the ground: the selected drone flies there.  Right-drag: orbit.  Wheel: zoom.  F1: all keys.");
+  }
+  if (in_->following()) ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.2f, 1.0f), "FOLLOWING the selection (F: stop, V: reset view)");
+  ImGui::End();
+}
+
 void Panel::keys_section() {
   if (!ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) return;
-  const char* rows[][2] = {{"left click", "target for the selection (or select the drone under it)"},
-                           {"shift + left click", "append a waypoint"},
-                           {"right drag", "orbit"},
-                           {"middle drag, ctrl + right drag", "pan"},
-                           {"wheel", "zoom"},
-                           {"F", "follow the selection"},
-                           {"G", "click picks the ground / the target plane"},
-                           {"Space", "pause / resume"},
-                           {". (period)", "single step while paused"},
-                           {"R", "reset"},
-                           {"P", "push the selection"},
-                           {"A / Tab", "select all / the next drone"},
-                           {"Esc", "quit"}};
-  for (const auto& r : rows) {
+  for (const auto& r : kKeyHelp) {
     ImGui::TableNextRow();
     ImGui::TableSetColumnIndex(0);
     ImGui::TextUnformatted(r[0]);
@@ -508,6 +545,7 @@ void Panel::draw(int width, int height, LoopState& loop) {
   if (ImGui::CollapsingHeader("Mouse and keys")) keys_section();
   if (ImGui::Button("Quit (Esc)")) loop.quit = true;
   ImGui::End();
+  if (loop.fps > 0.0) view_overlay(width - static_cast<int>(kWidth));  // the window's, not headless frames
 }
 
 }  // namespace dronesim

@@ -55,6 +55,7 @@ class Panel {
     std::deque<float> t, x, y, z, xr, yr, zr, tilt, att_err, thrust, w[4];
   };
   void drones_section();
+  void view_overlay(int view_width);
   void target_section(std::size_t focus);
   void controller_section(std::size_t focus);
   void world_section(LoopState& loop);

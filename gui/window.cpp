@@ -82,6 +82,9 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
     case GLFW_KEY_A: name = "a"; break;
     case GLFW_KEY_TAB: name = "tab"; break;
     case GLFW_KEY_P: name = "p"; break;
+    case GLFW_KEY_V: name = "v"; break;
+    case GLFW_KEY_F1:
+    case GLFW_KEY_H: name = "f1"; break;
     case GLFW_KEY_ESCAPE: s.loop->quit = true; return;
     default: return;
   }

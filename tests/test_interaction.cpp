@@ -282,3 +282,46 @@ TEST(Recording, MalformedRecordingIsBadInput) {
   EXPECT_THROW(read_recording(dir.write("c.jsonl", "{\"dronesim_recording\": 1}\n{\"tick\": 1, \"kind\": \"key\", \"key\": \"r\"}\n"), end),
                InputError);  // no end line
 }
+
+TEST(ViewCamera, EyeStaysAboveTheGroundAndTheViewCannotBeLost) {
+  // GIVEN the click scene (a ground; drones within 1.5 m, so the extent is the 5 m minimum)
+  const Scene s = scene_with("");
+  Flight f = start(s);
+  Interaction& in = *f.input;
+  ASSERT_DOUBLE_EQ(in.scene_extent(), Interaction::kMinExtent);
+  const Eigen::Vector3d scene_eye = in.camera().eye();
+  // WHEN the person drags the orbit far upwards (below the horizon, once the dark underside)
+  InputEvent orbit;
+  orbit.kind = InputEvent::Kind::drag;
+  orbit.button = 1;
+  orbit.delta = Eigen::Vector2d(0.0, -2000.0);
+  in.handle(orbit);
+  // THEN the eye stays above the ground
+  EXPECT_GE(in.camera().eye().z(), Interaction::kMinEyeHeight - 1e-9);
+  // WHEN they pan a long way down and sideways
+  InputEvent pan = orbit;
+  pan.button = 2;
+  pan.delta = Eigen::Vector2d(30000.0, -30000.0);
+  for (int i = 0; i < 10; ++i) in.handle(pan);
+  // THEN the look-at point is on or above the ground and within four extents of the scene
+  const Camera c = in.camera();
+  EXPECT_GE(c.target().z(), 0.0);
+  EXPECT_LE(c.target().head<2>().norm(), 4.0 * in.scene_extent() + 1e-9);
+  EXPECT_GE(c.eye().z(), Interaction::kMinEyeHeight - 1e-9);
+  // AND zooming out stops at 20 extents
+  InputEvent wheel;
+  wheel.kind = InputEvent::Kind::wheel;
+  wheel.wheel = -200.0;
+  in.handle(wheel);
+  EXPECT_NEAR((in.camera().eye() - in.camera().target()).norm(), 20.0 * in.scene_extent(), 1e-6);
+  // AND V gives the scene's camera back, F1 toggles the help
+  InputEvent v;
+  v.kind = InputEvent::Kind::key;
+  v.key = "v";
+  in.handle(v);
+  EXPECT_LT((in.camera().eye() - scene_eye).norm(), 1e-12);
+  EXPECT_FALSE(in.help_shown());
+  v.key = "f1";
+  in.handle(v);
+  EXPECT_TRUE(in.help_shown());
+}
