@@ -197,9 +197,10 @@ void Panel::field(const char* label, const std::string& name, const FieldValue& 
   std::vector<float> v(current.numbers.begin(), current.numbers.end());
   bool changed = false;
   const ImGuiSliderFlags flags = log ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None;
-  for (int start = 0; start < n; start += 4) {
-    // Rows of up to four sliders (LQR's 12 weights: three rows).
-    const int count = std::min(4, n - start);
+  // Rows of up to four sliders; weights that come in threes (LQR's 12: p, v, rotation, w) in threes.
+  const int per_row = n > 4 && n % 3 == 0 ? 3 : 4;
+  for (int start = 0; start < n; start += per_row) {
+    const int count = std::min(per_row, n - start);
     ImGui::PushID(start);
     ImGui::SetNextItemWidth(-1);
     if (count == 1) changed |= ImGui::SliderFloat("##s", &v[start], lo, hi, "%.4g", flags);
@@ -296,7 +297,11 @@ void Panel::controller_section(std::size_t f) {
   combo("attitude law", "attitude", controller_field(c, "attitude"));
   // Sliders span four times the model's defaults; typed values may go up to the hard limits.
   const auto span = [](const Eigen::Vector3d& v) { return static_cast<float>(std::max(1e-3, 4.0 * v.maxCoeff())); };
-  if (ImGui::TreeNodeEx("position PID (per axis x, y, z)", ImGuiTreeNodeFlags_DefaultOpen)) {
+  // Gains the drone's controller does not use are greyed out, with the reason in the heading.
+  const bool cascaded = c.type == ctrl::ControllerType::cascaded, lqr = c.type == ctrl::ControllerType::lqr;
+  const std::string unused = std::string(" (not used by ") + ctrl::to_string(c.type) + ")";
+  ImGui::BeginDisabled(!cascaded);
+  if (ImGui::TreeNodeEx(("position PID (per axis x, y, z)" + (cascaded ? std::string() : unused) + "###pid").c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
     field("kp (N/m)", "gains.kp", controller_field(c, "gains.kp"), 0.0f, span(m.position.kp));
     field("ki (N/(m s))", "gains.ki", controller_field(c, "gains.ki"), 0.0f, span(m.position.ki));
     field("kd (N/(m/s))", "gains.kd", controller_field(c, "gains.kd"), 0.0f, span(m.position.kd));
@@ -324,11 +329,14 @@ void Panel::controller_section(std::size_t f) {
     field("k_w (N m/(rad/s))", "gains.k_w", controller_field(c, "gains.k_w"), 0.0f, span(m.attitude_gains.k_w));
     ImGui::TreePop();
   }
-  if (ImGui::TreeNodeEx("LQR weights (CARE solved again on change)", c.type == ctrl::ControllerType::lqr ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
+  ImGui::EndDisabled();
+  ImGui::BeginDisabled(!lqr);
+  if (ImGui::TreeNodeEx(("LQR weights (CARE solved again on change)" + (lqr ? std::string() : unused) + "###lqrweights").c_str(), lqr ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
     field("Q: p, v, rotation, w (x, y, z each)", "lqr.q", controller_field(c, "lqr.q"), 1e-3f, 1e4f, true);
     field("R: thrust, tau x, y, z", "lqr.r", controller_field(c, "lqr.r"), 1e-3f, 1e4f, true);
     ImGui::TreePop();
   }
+  ImGui::EndDisabled();
 }
 
 void Panel::world_section(LoopState& loop) {
@@ -402,8 +410,11 @@ void Panel::metrics_section(std::size_t f, LoopState& loop) {
   } else {
     ImGui::Text("t = %.2f s   (headless frame)%s", s.world().time(), s.paused() ? "   PAUSED" : "");
   }
-  for (const std::string& msg : s.messages()) ImGui::TextColored(kRed, "%s", msg.c_str());
+  // One line kept for the latest note (a refused input, or the session's last message), blank
+  // when there is none: a refusal no longer pushes the panel down under the cursor.
   if (!in_->last_error().empty()) ImGui::TextColored(kRed, "input refused: %s", in_->last_error().c_str());
+  else if (!s.messages().empty()) ImGui::TextColored(kRed, "%s", s.messages().back().c_str());
+  else ImGui::TextUnformatted("");
 }
 
 double next_render_scale(double scale, double fps) {
@@ -528,6 +539,13 @@ void Panel::keys_section() {
 
 void Panel::draw(int width, int height, LoopState& loop) {
   const std::size_t f = focus();
+  if (f != last_focus_) {
+    // Refusals and half-typed values belong to the drone they were made for.
+    errors_.clear();
+    typed_.clear();
+    active_.clear();
+    last_focus_ = f;
+  }
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(width) - kWidth, 0.0f), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(kWidth, static_cast<float>(height)), ImGuiCond_Always);
   ImGui::Begin("dronesim", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
@@ -545,7 +563,7 @@ void Panel::draw(int width, int height, LoopState& loop) {
   if (ImGui::CollapsingHeader("Mouse and keys")) keys_section();
   if (ImGui::Button("Quit (Esc)")) loop.quit = true;
   ImGui::End();
-  if (loop.fps > 0.0) view_overlay(width - static_cast<int>(kWidth));  // the window's, not headless frames
+  if (loop.fps > 0.0) view_overlay(width - static_cast<int>(kWidth));
 }
 
 }  // namespace dronesim

@@ -74,6 +74,7 @@ class Panel {
   std::map<std::string, std::string> typed_;   ///< edit buffers, by field
   std::map<std::string, std::string> errors_;  ///< refusals, by field
   std::string active_;                         ///< the field being typed into
+  std::size_t last_focus_ = 0;                 ///< the drone the fields above belong to
   History hist_;
   std::size_t hist_drone_ = static_cast<std::size_t>(-1);
   double hist_last_t_ = -1.0;
