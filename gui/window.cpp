@@ -100,12 +100,7 @@ Image read_window(int width, int height) {
   glReadBuffer(GL_BACK);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
-  Image img(width, height);
-  for (int y = 0; y < height; ++y) {
-    const std::uint8_t* src = &raw[static_cast<std::size_t>(height - 1 - y) * width * 4];
-    for (int x = 0; x < width; ++x) std::copy(src + 4 * x, src + 4 * x + 3, img.at(x, y));
-  }
-  return img;
+  return from_gl_rgba(raw.data(), width, height);
 }
 
 std::string& last_glfw_error() {

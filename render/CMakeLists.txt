@@ -3,12 +3,17 @@
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET GLOBAL epoxy)
 find_package(assimp REQUIRED)
 find_package(PNG REQUIRED)
-add_library(dronesim_render
+# The GL-free half: the camera and the render list (what a view draws), tested without a context.
+add_library(dronesim_render_list
   camera.cpp
+  render_list.cpp
+)
+target_link_libraries(dronesim_render_list PUBLIC dronesim_engine)
+add_library(dronesim_render
   gl_context.cpp
   image.cpp
   renderer.cpp
   capture.cpp
 )
 target_compile_definitions(dronesim_render PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")
-target_link_libraries(dronesim_render PUBLIC dronesim_engine PNG::PNG PkgConfig::EPOXY PRIVATE assimp::assimp)
+target_link_libraries(dronesim_render PUBLIC dronesim_render_list PNG::PNG PkgConfig::EPOXY PRIVATE assimp::assimp)

@@ -105,4 +105,18 @@ CompareResult compare_images(const Image& actual, const Image& expected, const C
   return r;
 }
 
+Image from_gl_rgba(const std::uint8_t* rgba, int width, int height) {
+  Image img(width, height);
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* src = rgba + static_cast<std::size_t>(height - 1 - y) * width * 4;
+    std::uint8_t* dst = img.at(0, y);
+    for (int x = 0; x < width; ++x) {
+      dst[3 * x] = src[4 * x];
+      dst[3 * x + 1] = src[4 * x + 1];
+      dst[3 * x + 2] = src[4 * x + 2];
+    }
+  }
+  return img;
+}
+
 }  // namespace dronesim

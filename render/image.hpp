@@ -25,6 +25,9 @@ struct Image {
 
 /// Writes a PNG (to path + ".tmp", then renamed). Throws std::runtime_error.
 void write_png(const std::string& path, const Image& image);
+
+/// An image from GL's glReadPixels RGBA rows (bottom row first): flipped, alpha dropped.
+Image from_gl_rgba(const std::uint8_t* rgba, int width, int height);
 /// Reads an 8-bit RGB or RGBA PNG. Throws std::runtime_error.
 Image read_png(const std::string& path);
 

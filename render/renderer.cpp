@@ -1,4 +1,6 @@
 #include "render/renderer.hpp"
+#include "render/render_list.hpp"
+#include "render/shaders.hpp"
 
 #include <epoxy/gl.h>
 
@@ -23,148 +25,25 @@ namespace {
 
 using Mat4 = Eigen::Matrix4f;
 using Vec3 = Eigen::Vector3f;
+using namespace shaders;
 
 
-// Instanced: per instance a model matrix (locations 2-5), a colour and an emissive factor.
-const char* kMeshVS = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in mat4 i_model;
-layout(location = 6) in vec3 i_color;
-layout(location = 7) in float i_emissive;
-uniform mat4 u_view_proj, u_light_vp;
-out vec3 v_normal; out vec3 v_world; out vec4 v_light; out vec3 v_color; out float v_emissive;
-void main() {
-  vec4 w = i_model * vec4(a_pos, 1.0);
-  v_world = w.xyz;
-  v_normal = mat3(i_model) * a_normal;
-  v_light = u_light_vp * w;
-  v_color = i_color;
-  v_emissive = i_emissive;
-  gl_Position = u_view_proj * w;
-})";
-
-// The 3x3 PCF shadow lookup, shared by the drones' and the ground's fragment shaders.
-const char* kShadowGlsl = R"(
-float shadow() {
-  if (u_shadows == 0) return 1.0;
-  vec3 p = v_light.xyz / v_light.w * 0.5 + 0.5;
-  if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
-  float s = 0.0;
-  vec2 texel = 1.0 / vec2(textureSize(u_shadow_map, 0));
-  for (int i = -1; i <= 1; ++i)
-    for (int j = -1; j <= 1; ++j) s += texture(u_shadow_map, vec3(p.xy + vec2(i, j) * texel, p.z - 0.0015));
-  return s / 9.0;
+/// Throws with the info log when a shader did not compile or a program did not link.
+template <typename GetIv, typename GetLog>
+void check_gl_object(GLuint object, GLenum status, GetIv get_iv, GetLog get_log, const char* what) {
+  GLint ok = 0;
+  get_iv(object, status, &ok);
+  if (ok) return;
+  char log[2048];
+  get_log(object, static_cast<GLsizei>(sizeof log), nullptr, log);
+  throw std::runtime_error(std::string(what) + ": " + log);
 }
-)";
-
-// Drones and markers: Lambert + Blinn-Phong, shadowed.
-const char* kMeshFSHead = R"(#version 330 core
-in vec3 v_normal; in vec3 v_world; in vec4 v_light; in vec3 v_color; in float v_emissive;
-uniform vec3 u_light_dir, u_eye;
-uniform int u_shadows;
-uniform sampler2DShadow u_shadow_map;
-out vec4 frag;
-)";
-const char* kMeshFS = R"(
-void main() {
-  vec3 n = normalize(v_normal);
-  vec3 to_eye = normalize(u_eye - v_world);
-  if (dot(n, to_eye) < 0.0) n = -n;  // two-sided: the meshes need no consistent winding
-  vec3 l = normalize(-u_light_dir);
-  float diffuse = max(dot(n, l), 0.0);
-  float spec = pow(max(dot(n, normalize(l + to_eye)), 0.0), 32.0) * 0.25;
-  float sh = shadow();
-  vec3 lit = v_color * (0.35 + 0.65 * diffuse * sh) + vec3(spec * sh);
-  frag = vec4(mix(lit, v_color, v_emissive), 1.0);
-})";
-
-// The ground (z = 0, normal +z): a 1 m grid with 5 m major lines (antialiased by the screen-space
-// derivative of the position, taken once), fading into the horizon colour, lit by the sun. Only
-// fragments inside the drones' shadow footprint run the 3x3 PCF lookup (SHADOWED 1); on software
-// GL (llvmpipe) a shader runs every instruction of both sides of a branch, so the rest of the
-// ground is drawn by a variant without it (SHADOWED 0) rather than by a branch in one shader.
-const char* kGroundVS = R"(
-layout(location = 0) in vec3 a_pos;
-uniform mat4 u_view_proj, u_light_vp;
-out vec3 v_world; out vec4 v_light;
-void main() {
-  v_world = a_pos;
-  v_light = u_light_vp * vec4(a_pos, 1.0);
-  gl_Position = u_view_proj * vec4(a_pos, 1.0);
-})";
-const char* kGroundFSHead = R"(
-in vec3 v_world; in vec4 v_light;
-uniform vec3 u_eye, u_color;
-uniform float u_diffuse;  // max(dot(e_z, -light_dir), 0): the same for every ground fragment
-uniform int u_shadows;
-uniform sampler2DShadow u_shadow_map;
-out vec4 frag;
-)";
-const char* kGroundFS = R"(
-void main() {
-  vec2 g = v_world.xy;
-  vec2 w = fwidth(g);
-  vec2 f1 = abs(fract(g - 0.5) - 0.5) / w;
-  vec2 f5 = abs(fract(g / 5.0 - 0.5) - 0.5) / (w / 5.0);
-  float line = 1.0 - min(min(f1.x, f1.y), 1.0);
-  float major = 1.0 - min(min(f5.x, f5.y), 1.0);
-  vec3 base = mix(u_color, vec3(0.35, 0.4, 0.35), 0.45 * line);
-  base = mix(base, vec3(0.25, 0.28, 0.25), 0.6 * major);
-  float fade = clamp(length(v_world.xy - u_eye.xy) / 60.0, 0.0, 1.0);
-  base = mix(base, vec3(0.72, 0.8, 0.86), fade * fade);
-#if SHADOWED
-  float sh = shadow();
-#else
-  float sh = 1.0;
-#endif
-  frag = vec4(base * (0.35 + 0.65 * u_diffuse * sh), 1.0);
-})";
-
-const char* kDepthVS = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-layout(location = 2) in mat4 i_model;
-uniform mat4 u_light_vp;
-void main() { gl_Position = u_light_vp * i_model * vec4(a_pos, 1.0); })";
-const char* kDepthFS = R"(#version 330 core
-void main() {})";
-
-const char* kSkyVS = R"(#version 330 core
-uniform mat4 u_inv_view_proj;
-out vec3 v_dir;
-void main() {
-  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
-  vec4 far = u_inv_view_proj * vec4(p, 1.0, 1.0);
-  vec4 near = u_inv_view_proj * vec4(p, -1.0, 1.0);
-  v_dir = far.xyz / far.w - near.xyz / near.w;
-  gl_Position = vec4(p, 1.0, 1.0);  // at the far plane: drawn last, only where nothing else is
-})";
-const char* kSkyFS = R"(#version 330 core
-in vec3 v_dir; out vec4 frag;
-void main() {
-  float h = clamp(normalize(v_dir).z, 0.0, 1.0);
-  frag = vec4(mix(vec3(0.78, 0.85, 0.92), vec3(0.32, 0.52, 0.82), pow(h, 0.6)), 1.0);
-})";
-
-const char* kLineVS = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-uniform mat4 u_view_proj;
-void main() { gl_Position = u_view_proj * vec4(a_pos, 1.0); })";
-const char* kLineFS = R"(#version 330 core
-uniform vec3 u_color; out vec4 frag;
-void main() { frag = vec4(u_color, 1.0); })";
 
 GLuint compile(GLenum type, const char* src) {
   const GLuint s = glCreateShader(type);
   glShaderSource(s, 1, &src, nullptr);
   glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("shader compile error: ") + log);
-  }
+  check_gl_object(s, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, "shader compile error");
   return s;
 }
 
@@ -176,13 +55,7 @@ GLuint program(const char* vs, const char* fs) {
   glLinkProgram(p);
   glDeleteShader(v);
   glDeleteShader(f);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048];
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    throw std::runtime_error(std::string("shader link error: ") + log);
-  }
+  check_gl_object(p, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, "shader link error");
   return p;
 }
 
@@ -228,40 +101,6 @@ MeshGpu load_mesh(const std::string& path) {
     }
   }
   return upload_mesh(data);
-}
-
-Mat4 ortho(float half, float near, float far) {
-  Mat4 m = Mat4::Identity();
-  m(0, 0) = m(1, 1) = 1.0f / half;
-  m(2, 2) = -2.0f / (far - near);
-  m(2, 3) = -(far + near) / (far - near);
-  return m;
-}
-
-Mat4 transform(const Eigen::Matrix3f& R, const Vec3& t, const Vec3& scale) {
-  Mat4 m = Mat4::Identity();
-  m.block<3, 3>(0, 0) = R * scale.asDiagonal();
-  m.block<3, 1>(0, 3) = t;
-  return m;
-}
-
-/// One instance of a mesh: model matrix (column-major), colour, emissive factor.
-struct Instance {
-  float model[16];
-  float color[3];
-  float emissive;
-};
-static_assert(sizeof(Instance) == 20 * sizeof(float));
-
-constexpr double kDetailPixels = 6.0;  ///< arm length on screen below which a drone is drawn simplified
-constexpr double kShadowDetailTexels = 3.0;  ///< propeller radius in shadow-map texels below which it casts none
-
-Instance instance(const Mat4& model, const Vec3& color, float emissive) {
-  Instance it{};
-  std::copy(model.data(), model.data() + 16, it.model);
-  std::copy(color.data(), color.data() + 3, it.color);
-  it.emissive = emissive;
-  return it;
 }
 
 }  // namespace
@@ -428,7 +267,6 @@ void bind_instances(const MeshGpu& mesh, GLuint buffer, std::size_t first) {
 /// (x0, y0, x1, y1; the shadow footprint, drawn shadowed) and the ring around it (drawn without
 /// the shadow lookup): 2 + 8 triangles, vertices shared along every edge, so the two parts meet
 /// without a crack or an overlap. Returns the vertex count of the inner part (first in `out`).
-constexpr float kGroundHalf = 200.0f;  ///< m: the ground's half width
 
 int ground_geometry(const Eigen::Vector4f& inner, std::vector<float>& out) {
   out.clear();
@@ -458,90 +296,23 @@ int ground_geometry(const Eigen::Vector4f& inner, std::vector<float>& out) {
 
 void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc& look) {
   Gpu& g = *gpu_;
-  const Vec3 eye = camera.eye().cast<float>();
-  const Mat4 view_proj = (camera.projection() * camera.view()).cast<float>();
-
-  // Light: a sun from above, its orthographic view covering every drone and target.
-  Vec3 lo = Vec3::Constant(1e9f), hi = Vec3::Constant(-1e9f);
-  for (const DroneSnapshot& d : snap.drones) {
-    for (const Eigen::Vector3d& p : {d.p_W, d.target}) {
-      lo = lo.cwiseMin(p.cast<float>());
-      hi = hi.cwiseMax(p.cast<float>());
-    }
-  }
-  lo.z() = std::min(lo.z(), 0.0f);
-  const Vec3 centre = 0.5f * (lo + hi);
-  const float radius = 0.5f * (hi - lo).norm() + 1.0f;
-  const Vec3 light_dir = Vec3(-0.25f, -0.18f, -1.0f).normalized();
-  const Mat4 light_vp = ortho(radius, 0.1f, 4.0f * radius + 20.0f) *
-                        look_at((centre - light_dir * (2.0f * radius + 10.0f)).cast<double>(), centre.cast<double>(),
-                                Eigen::Vector3d::UnitY())
-                            .cast<float>();
-
-  const Eigen::Vector3d forward = (camera.target() - camera.eye()).normalized();
-  const double focal_px = 0.5 * options_.height / std::tan(camera.fov_deg() * M_PI / 360.0);
-
-  // Instances grouped by mesh: [body][arm][motor][prop] cast shadows, then [star] (markers) and
-  // the motors and propellers too small in the shadow map to cast a visible shadow.
-  enum Group { kBody, kArm, kMotor, kProp, kStar, kMotorUnshadowed, kPropUnshadowed, kGroups };
-  const double shadow_texels_per_m = options_.shadow_size / (2.0 * radius);
-  std::vector<Instance> groups[kGroups];
+  const RenderList list = build_render_list(snap, camera, look, RenderListOptions{options_.height, options_.shadow_size});
+  const auto& groups = list.groups;
+  const Vec3& eye = list.eye;
+  const Mat4& view_proj = list.view_proj;
+  const Vec3& light_dir = list.light_dir;
+  const Mat4& light_vp = list.light_vp;
   const std::size_t n = snap.drones.size();
-  groups[kBody].reserve(n);
-  for (int k : {kArm, kMotor, kProp}) groups[k].reserve(4 * n);
-  for (const DroneSnapshot& d : snap.drones) {
-    const Eigen::Matrix3f R = d.q_WB.toRotationMatrix().cast<float>();
-    const Vec3 p = d.p_W.cast<float>();
-    const float L = static_cast<float>(d.arm_length);
-    // A crashed drone is drawn dark, so it stands out in a swarm.
-    const Vec3 color = d.crashed ? Vec3(0.15f, 0.15f, 0.15f) : Vec3(d.color.cast<float>());
-    groups[kBody].push_back(instance(transform(R, p, Vec3::Constant(L)), color, 0.0f));
-    // Level of detail: a drone whose arm spans under kDetailPixels on screen is drawn as hub
-    // and arms only (its motors and propellers would be sub-pixel); swarms stay cheap to watch.
-    const double depth = std::max(Camera::kNear, (d.p_W - camera.eye()).dot(forward));
-    const bool detailed = d.arm_length * focal_px / depth >= kDetailPixels;
-    // The same in the shadow map: a propeller spanning less than the PCF kernel (3 texels) leaves
-    // no shape in the shadow, so its motors and propellers are left out of the shadow pass.
-    const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
-    const int motor_group = shadow_detailed ? kMotor : kMotorUnshadowed, prop_group = shadow_detailed ? kProp : kPropUnshadowed;
-    for (int r = 0; r < 4; ++r) {
-      const Vec3 rp = d.rotor_positions.col(r).cast<float>();
-      const float yaw = std::atan2(rp.y(), rp.x());
-      const float len = rp.head<2>().norm();
-      const Eigen::Matrix3f Rz = Eigen::AngleAxisf(yaw, Vec3::UnitZ()).toRotationMatrix();
-      groups[kArm].push_back(instance(transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f));
-      if (!detailed) continue;
-      const Vec3 pod = p + R * rp;
-      groups[motor_group].push_back(instance(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f));
-      const float angle = static_cast<float>(std::fmod(d.rotor_angles[r], 2.0 * M_PI));
-      const Eigen::Matrix3f Rp = R * Eigen::AngleAxisf(angle, Vec3::UnitZ()).toRotationMatrix();
-      const float pr = static_cast<float>(d.prop_radius);
-      const Vec3 prop_colour = d.spins[r] > 0 ? Vec3(0.08f, 0.08f, 0.1f) : Vec3(0.85f, 0.85f, 0.88f);
-      groups[prop_group].push_back(instance(transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f));
-    }
-    if (look.targets) {
-      // The star stands upright and turns to face the camera; waypoints get smaller ones.
-      const float size = std::max(0.06f, 0.45f * L);
-      const auto star = [&](const Eigen::Vector3d& at, float scale, const Vec3& c) {
-        const Vec3 tp = at.cast<float>();
-        const float face = std::atan2(eye.y() - tp.y(), eye.x() - tp.x()) + static_cast<float>(M_PI / 2);
-        groups[kStar].push_back(instance(
-            transform(Eigen::AngleAxisf(face, Vec3::UnitZ()).toRotationMatrix(), tp, Vec3::Constant(scale * size)), c, 0.55f));
-      };
-      star(d.target, d.selected ? 1.3f : 1.0f, d.selected ? Vec3(1.0f, 0.85f, 0.1f) : Vec3(1.0f, 0.55f, 0.05f));
-      for (const Eigen::Vector3d& w : d.waypoints) star(w, 0.6f, Vec3(1.0f, 0.7f, 0.3f));
-    }
-  }
-  const MeshGpu* meshes[kGroups] = {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.motor, &g.prop};
-  // One buffer for every instance, plus the ground's identity instance at the end.
-  std::size_t offsets[kGroups + 1];
+
+  const MeshGpu* meshes[kRenderGroups] = {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.motor, &g.prop};
+  // One buffer for every instance, group after group.
+  std::size_t offsets[kRenderGroups];
   std::vector<Instance> all;
   all.reserve(5 * n + 16);
-  for (int k = 0; k < kGroups; ++k) {
+  for (int k = 0; k < kRenderGroups; ++k) {
     offsets[k] = all.size();
     all.insert(all.end(), groups[k].begin(), groups[k].end());
   }
-  offsets[kGroups] = all.size();
   glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(Instance)), all.data(), GL_STREAM_DRAW);
   const auto draw_group = [&](int k) {
@@ -576,26 +347,8 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
 
-  if (snap.ground && !strchr(skip, 'g')) {
-    // The drones' shadow footprint on z = 0: each drone's bounding sphere carried down the light
-    // direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach (two
-    // shadow-map texels) plus a margin. Outside it the shadow map holds only the cleared depth,
-    // so the lookup would return 1 exactly: the cheap variant draws the same pixels.
-    Eigen::Vector4f inner(1.0f, 1.0f, -1.0f, -1.0f);  // empty
-    if (look.shadows && n > 0) {
-      const float reach = 3.0f * 2.0f * radius / static_cast<float>(options_.shadow_size) + 0.05f;
-      Eigen::Vector2f lo2 = Eigen::Vector2f::Constant(1e9f), hi2 = Eigen::Vector2f::Constant(-1e9f);
-      for (const DroneSnapshot& d : snap.drones) {
-        const Vec3 p = d.p_W.cast<float>();
-        const float r = static_cast<float>(1.5 * d.arm_length + d.prop_radius) / std::abs(light_dir.z()) + reach;
-        const Eigen::Vector2f c = p.head<2>() + light_dir.head<2>() * (p.z() / -light_dir.z());
-        lo2 = lo2.cwiseMin(c - Eigen::Vector2f::Constant(r));
-        hi2 = hi2.cwiseMax(c + Eigen::Vector2f::Constant(r));
-      }
-      const float edge = kGroundHalf - 1e-3f;
-      inner << std::clamp(lo2.x(), -edge, edge), std::clamp(lo2.y(), -edge, edge), std::clamp(hi2.x(), -edge, edge),
-          std::clamp(hi2.y(), -edge, edge);
-    }
+  if (list.ground && !strchr(skip, 'g')) {
+    const Eigen::Vector4f& inner = list.shadow_footprint;
     std::vector<float>& verts = ground_scratch_;
     const int inner_count = ground_geometry(inner, verts);
     glBindVertexArray(g.ground_vao);
@@ -627,7 +380,7 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   glUniform3fv(g.mesh_eye, 1, eye.data());
   glUniform1i(g.mesh_shadows, look.shadows ? 1 : 0);
   glUniform1i(g.mesh_shadow_map, 0);
-  if (!strchr(skip, 'd')) for (int k = 0; k < kGroups; ++k) draw_group(k);
+  if (!strchr(skip, 'd')) for (int k = 0; k < kRenderGroups; ++k) draw_group(k);
 
   // The sky last, behind everything: its fragments run only where the depth buffer is empty.
   glUseProgram(g.sky_prog);
@@ -645,61 +398,20 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   glUniformMatrix4fv(g.line_view_proj, 1, GL_FALSE, view_proj.data());
   glBindVertexArray(g.line_vao);
   glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
-  const auto draw_lines = [&](const std::vector<float>& pts, GLenum mode, const Vec3& color) {
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(), GL_STREAM_DRAW);
-    glUniform3fv(g.line_color, 1, color.data());
-    glDrawArrays(mode, 0, static_cast<GLsizei>(pts.size() / 3));
-  };
-  if (look.trails) {
-    for (std::size_t i = 0; i < snap.trails.size() && i < n; ++i) {
-      if (snap.trails[i].size() < 2) continue;
-      std::vector<float> pts;
-      for (const Vec3& p : snap.trails[i]) pts.insert(pts.end(), {p.x(), p.y(), p.z()});
-      draw_lines(pts, GL_LINE_STRIP, snap.drones[i].color.cast<float>() * 0.8f);
-    }
-  }
-  if (look.targets) {
-    for (const DroneSnapshot& d : snap.drones) {
-      if (d.waypoints.empty()) continue;
-      std::vector<float> pts{static_cast<float>(d.target.x()), static_cast<float>(d.target.y()),
-                             static_cast<float>(d.target.z())};
-      for (const Eigen::Vector3d& w : d.waypoints) {
-        pts.insert(pts.end(), {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())});
-      }
-      draw_lines(pts, GL_LINE_STRIP, Vec3(1.0f, 0.6f, 0.2f));
-    }
-  }
-  const Vec3 wind = snap.wind.cast<float>();
-  if (look.wind_arrow && wind.norm() > 1e-3f) {
-    // From the look-at point, 0.3 m per m/s, with a two-line head.
-    const Vec3 a = camera.target().cast<float>() + Vec3(0, 0, 0.8f), b = a + 0.3f * wind;
-    const Vec3 back = -(b - a).normalized() * 0.2f;
-    const Vec3 side = (b - a).normalized().cross(Vec3::UnitZ()) * 0.1f;
-    draw_lines({a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), b.x(), b.y(), b.z(), b.x() + back.x() + side.x(),
-                b.y() + back.y() + side.y(), b.z() + back.z(), b.x(), b.y(), b.z(), b.x() + back.x() - side.x(),
-                b.y() + back.y() - side.y(), b.z() + back.z()},
-               GL_LINES, Vec3(0.1f, 0.3f, 0.8f));
+  for (const LineBatch& l : list.lines) {
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(l.points.size() * sizeof(float)), l.points.data(), GL_STREAM_DRAW);
+    glUniform3fv(g.line_color, 1, l.colour.data());
+    glDrawArrays(l.strip ? GL_LINE_STRIP : GL_LINES, 0, static_cast<GLsizei>(l.points.size() / 3));
   }
   glBindVertexArray(0);
 }
 
 Image Renderer::read_back() const {
-  // Bottom row first in GL, so flip.
   glBindFramebuffer(GL_FRAMEBUFFER, gpu_->fbo);
-  Image img(options_.width, options_.height);
   std::vector<std::uint8_t> raw(static_cast<std::size_t>(options_.width) * options_.height * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, options_.width, options_.height, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
-  for (int y = 0; y < options_.height; ++y) {
-    const std::uint8_t* src = &raw[static_cast<std::size_t>(options_.height - 1 - y) * options_.width * 4];
-    std::uint8_t* dst = img.at(0, y);
-    for (int x = 0; x < options_.width; ++x) {
-      dst[3 * x] = src[4 * x];
-      dst[3 * x + 1] = src[4 * x + 1];
-      dst[3 * x + 2] = src[4 * x + 2];
-    }
-  }
-  return img;
+  return from_gl_rgba(raw.data(), options_.width, options_.height);
 }
 
 void Renderer::bind_framebuffer() const {

@@ -30,6 +30,7 @@ dronesim_test(test_downwash SOURCES test_downwash.cpp LIBS dronesim_engine)
 dronesim_test(test_swarm SOURCES test_swarm.cpp LIBS dronesim_engine)
 dronesim_test(test_flight_quality SOURCES test_flight_quality.cpp LIBS dronesim_interaction)
 dronesim_test(test_camera SOURCES test_camera.cpp LIBS dronesim_render)
+dronesim_test(test_render_list SOURCES test_render_list.cpp LIBS dronesim_render_list)
 dronesim_test(test_interaction SOURCES test_interaction.cpp LIBS dronesim_interaction)
 
 # Rendering through EGL (llvmpipe on CI). The goldens are compared, never skipped.

@@ -1,6 +1,8 @@
 // Helpers shared by the tests: paths into the source tree, temporary files, rigid-body RK4.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -29,8 +31,14 @@ struct TempDir {
   std::string str() const { return path.string(); }
 };
 
+/// The file's bytes. A file that cannot be opened is a test failure (not ""), so that comparing
+/// two files that were never written cannot pass.
 inline std::string read_file(const std::string& p) {
   std::ifstream in(p, std::ios::binary);
+  if (!in) {
+    ADD_FAILURE() << "cannot read " << p;
+    return {};
+  }
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 

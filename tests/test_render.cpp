@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <memory>
 
+#include <epoxy/gl.h>
+
 #include "render/capture.hpp"
 #include "render/gl_context.hpp"
 #include "render/image.hpp"
@@ -51,6 +53,13 @@ TEST(Render, HeadlessContextIsOpenGl33) {
   const std::string d = gl().context.describe();
   std::printf("%s\n", d.c_str());
   EXPECT_FALSE(gl().context.platform().empty());
+  // The context's own version, asked of GL: at least 3.3, a core profile.
+  GLint major = 0, minor = 0, profile = 0;
+  glGetIntegerv(GL_MAJOR_VERSION, &major);
+  glGetIntegerv(GL_MINOR_VERSION, &minor);
+  glGetIntegerv(GL_CONTEXT_PROFILE_MASK, &profile);
+  EXPECT_GE(major * 10 + minor, 33) << d;
+  EXPECT_TRUE(profile & GL_CONTEXT_CORE_PROFILE_BIT) << d;
 }
 
 TEST(Golden, SingleDroneHoveringSideView) { test::expect_matches_golden("hover_side", render_scene(golden_scene("hover_side"))); }

@@ -1,0 +1,167 @@
+#include "render/render_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dronesim {
+namespace {
+
+using Mat4 = Eigen::Matrix4f;
+using Vec3 = Eigen::Vector3f;
+
+Mat4 ortho(float half, float near, float far) {
+  Mat4 m = Mat4::Identity();
+  m(0, 0) = m(1, 1) = 1.0f / half;
+  m(2, 2) = -2.0f / (far - near);
+  m(2, 3) = -(far + near) / (far - near);
+  return m;
+}
+
+Mat4 transform(const Eigen::Matrix3f& R, const Vec3& t, const Vec3& scale) {
+  Mat4 m = Mat4::Identity();
+  m.block<3, 3>(0, 0) = R * scale.asDiagonal();
+  m.block<3, 1>(0, 3) = t;
+  return m;
+}
+
+Instance instance(const Mat4& model, const Vec3& color, float emissive) {
+  Instance it{};
+  std::copy(model.data(), model.data() + 16, it.model);
+  std::copy(color.data(), color.data() + 3, it.color);
+  it.emissive = emissive;
+  return it;
+}
+
+}  // namespace
+
+RenderList build_render_list(const Snapshot& snap, const Camera& camera, const CameraDesc& look,
+                             const RenderListOptions& options) {
+  RenderList out;
+  const Vec3 eye = out.eye = camera.eye().cast<float>();
+  out.view_proj = (camera.projection() * camera.view()).cast<float>();
+
+  // Light: a sun from above, its orthographic view covering every drone and target.
+  Vec3 lo = Vec3::Constant(1e9f), hi = Vec3::Constant(-1e9f);
+  for (const DroneSnapshot& d : snap.drones) {
+    for (const Eigen::Vector3d& p : {d.p_W, d.target}) {
+      lo = lo.cwiseMin(p.cast<float>());
+      hi = hi.cwiseMax(p.cast<float>());
+    }
+  }
+  lo.z() = std::min(lo.z(), 0.0f);
+  const Vec3 centre = 0.5f * (lo + hi);
+  const float radius = 0.5f * (hi - lo).norm() + 1.0f;
+  const Vec3 light_dir = out.light_dir = Vec3(-0.25f, -0.18f, -1.0f).normalized();
+  out.light_radius = radius;
+  out.light_vp = ortho(radius, 0.1f, 4.0f * radius + 20.0f) *
+                        look_at((centre - light_dir * (2.0f * radius + 10.0f)).cast<double>(), centre.cast<double>(),
+                                Eigen::Vector3d::UnitY())
+                            .cast<float>();
+
+  const Eigen::Vector3d forward = (camera.target() - camera.eye()).normalized();
+  const double focal_px = 0.5 * options.height / std::tan(camera.fov_deg() * M_PI / 360.0);
+
+  const double shadow_texels_per_m = options.shadow_size / (2.0 * radius);
+  auto& groups = out.groups;
+  const std::size_t n = snap.drones.size();
+  groups[kBody].reserve(n);
+  for (int k : {kArm, kMotor, kProp}) groups[k].reserve(4 * n);
+  for (const DroneSnapshot& d : snap.drones) {
+    const Eigen::Matrix3f R = d.q_WB.toRotationMatrix().cast<float>();
+    const Vec3 p = d.p_W.cast<float>();
+    const float L = static_cast<float>(d.arm_length);
+    // A crashed drone is drawn dark, so it stands out in a swarm.
+    const Vec3 color = d.crashed ? Vec3(0.15f, 0.15f, 0.15f) : Vec3(d.color.cast<float>());
+    groups[kBody].push_back(instance(transform(R, p, Vec3::Constant(L)), color, 0.0f));
+    // Level of detail: a drone whose arm spans under kDetailPixels on screen is drawn as hub
+    // and arms only (its motors and propellers would be sub-pixel); swarms stay cheap to watch.
+    const double depth = std::max(Camera::kNear, (d.p_W - camera.eye()).dot(forward));
+    const bool detailed = d.arm_length * focal_px / depth >= kDetailPixels;
+    // The same in the shadow map: a propeller spanning less than the PCF kernel (3 texels) leaves
+    // no shape in the shadow, so its motors and propellers are left out of the shadow pass.
+    const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
+    const int motor_group = shadow_detailed ? kMotor : kMotorUnshadowed, prop_group = shadow_detailed ? kProp : kPropUnshadowed;
+    for (int r = 0; r < 4; ++r) {
+      const Vec3 rp = d.rotor_positions.col(r).cast<float>();
+      const float yaw = std::atan2(rp.y(), rp.x());
+      const float len = rp.head<2>().norm();
+      const Eigen::Matrix3f Rz = Eigen::AngleAxisf(yaw, Vec3::UnitZ()).toRotationMatrix();
+      groups[kArm].push_back(instance(transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f));
+      if (!detailed) continue;
+      const Vec3 pod = p + R * rp;
+      groups[motor_group].push_back(instance(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f));
+      const float angle = static_cast<float>(std::fmod(d.rotor_angles[r], 2.0 * M_PI));
+      const Eigen::Matrix3f Rp = R * Eigen::AngleAxisf(angle, Vec3::UnitZ()).toRotationMatrix();
+      const float pr = static_cast<float>(d.prop_radius);
+      const Vec3 prop_colour = d.spins[r] > 0 ? Vec3(0.08f, 0.08f, 0.1f) : Vec3(0.85f, 0.85f, 0.88f);
+      groups[prop_group].push_back(instance(transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f));
+    }
+    if (look.targets) {
+      // The star stands upright and turns to face the camera; waypoints get smaller ones.
+      const float size = std::max(0.06f, 0.45f * L);
+      const auto star = [&](const Eigen::Vector3d& at, float scale, const Vec3& c) {
+        const Vec3 tp = at.cast<float>();
+        const float face = std::atan2(eye.y() - tp.y(), eye.x() - tp.x()) + static_cast<float>(M_PI / 2);
+        groups[kStar].push_back(instance(
+            transform(Eigen::AngleAxisf(face, Vec3::UnitZ()).toRotationMatrix(), tp, Vec3::Constant(scale * size)), c, 0.55f));
+      };
+      star(d.target, d.selected ? 1.3f : 1.0f, d.selected ? Vec3(1.0f, 0.85f, 0.1f) : Vec3(1.0f, 0.55f, 0.05f));
+      for (const Eigen::Vector3d& w : d.waypoints) star(w, 0.6f, Vec3(1.0f, 0.7f, 0.3f));
+    }
+  }
+
+  out.ground = snap.ground;
+  if (snap.ground && look.shadows && n > 0) {
+  // The drones' shadow footprint on z = 0: each drone's bounding sphere carried down the light
+  // direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach (two
+  // shadow-map texels) plus a margin. Outside it the shadow map holds only the cleared depth,
+  // so the lookup would return 1 exactly: the cheap variant draws the same pixels.
+  if (look.shadows && n > 0) {
+    const float reach = 3.0f * 2.0f * radius / static_cast<float>(options.shadow_size) + 0.05f;
+    Eigen::Vector2f lo2 = Eigen::Vector2f::Constant(1e9f), hi2 = Eigen::Vector2f::Constant(-1e9f);
+    for (const DroneSnapshot& d : snap.drones) {
+      const Vec3 p = d.p_W.cast<float>();
+      const float r = static_cast<float>(1.5 * d.arm_length + d.prop_radius) / std::abs(light_dir.z()) + reach;
+      const Eigen::Vector2f c = p.head<2>() + light_dir.head<2>() * (p.z() / -light_dir.z());
+      lo2 = lo2.cwiseMin(c - Eigen::Vector2f::Constant(r));
+      hi2 = hi2.cwiseMax(c + Eigen::Vector2f::Constant(r));
+    }
+    const float edge = kGroundHalf - 1e-3f;
+    out.shadow_footprint << std::clamp(lo2.x(), -edge, edge), std::clamp(lo2.y(), -edge, edge), std::clamp(hi2.x(), -edge, edge),
+        std::clamp(hi2.y(), -edge, edge);
+  }
+  }
+
+  if (look.trails) {
+    for (std::size_t i = 0; i < snap.trails.size() && i < n; ++i) {
+      if (snap.trails[i].size() < 2) continue;
+      std::vector<float> pts;
+      for (const Vec3& p : snap.trails[i]) pts.insert(pts.end(), {p.x(), p.y(), p.z()});
+      out.lines.push_back({true, snap.drones[i].color.cast<float>() * 0.8f, std::move(pts)});
+    }
+  }
+  if (look.targets) {
+    for (const DroneSnapshot& d : snap.drones) {
+      if (d.waypoints.empty()) continue;
+      std::vector<float> pts{static_cast<float>(d.target.x()), static_cast<float>(d.target.y()),
+                             static_cast<float>(d.target.z())};
+      for (const Eigen::Vector3d& w : d.waypoints) {
+        pts.insert(pts.end(), {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())});
+      }
+      out.lines.push_back({true, Vec3(1.0f, 0.6f, 0.2f), std::move(pts)});
+    }
+  }
+  const Vec3 wind = snap.wind.cast<float>();
+  if (look.wind_arrow && wind.norm() > 1e-3f) {
+    // From the look-at point, 0.3 m per m/s, with a two-line head.
+    const Vec3 a = camera.target().cast<float>() + Vec3(0, 0, 0.8f), b = a + 0.3f * wind;
+    const Vec3 back = -(b - a).normalized() * 0.2f;
+    const Vec3 side = (b - a).normalized().cross(Vec3::UnitZ()) * 0.1f;
+    out.lines.push_back({false, Vec3(0.1f, 0.3f, 0.8f), {a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), b.x(), b.y(), b.z(), b.x() + back.x() + side.x(),
+                b.y() + back.y() + side.y(), b.z() + back.z(), b.x(), b.y(), b.z(), b.x() + back.x() - side.x(),
+                b.y() + back.y() - side.y(), b.z() + back.z()}});
+  }
+  return out;
+}
+
+}  // namespace dronesim

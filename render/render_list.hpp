@@ -1,0 +1,71 @@
+// What one view of a snapshot draws, built without OpenGL (MuJoCo's abstract scene,
+// mjv_updateScene): the sun's light and its shadow-map projection, the instances of each mesh
+// with their level of detail, the part of the ground that can be in shadow, and the lines
+// (trails, waypoint paths, the wind arrow). Renderer::draw uploads it and runs the GL passes;
+// the onboard cameras build one per view from the same snapshot.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "engine/scene.hpp"
+#include "engine/snapshot.hpp"
+#include "render/camera.hpp"
+
+namespace dronesim {
+
+/// One instance of a mesh: model matrix (column-major), colour, emissive factor (the GPU layout).
+struct Instance {
+  float model[16];
+  float color[3];
+  float emissive;
+};
+static_assert(sizeof(Instance) == 20 * sizeof(float));
+
+/// The instance groups, by mesh. The first four cast shadows; the markers and the motors and
+/// propellers too small in the shadow map to leave a shape in it do not.
+enum RenderGroup { kBody, kArm, kMotor, kProp, kStar, kMotorUnshadowed, kPropUnshadowed, kRenderGroups };
+
+/// A polyline or a set of segments in one colour, world coordinates.
+struct LineBatch {
+  bool strip = true;                ///< a connected strip (else independent segments, two points each)
+  Eigen::Vector3f colour = Eigen::Vector3f::Zero();
+  std::vector<float> points;        ///< x, y, z per point
+};
+
+struct RenderList {
+  Eigen::Vector3f eye = Eigen::Vector3f::Zero();             ///< the camera's position
+  Eigen::Matrix4f view_proj = Eigen::Matrix4f::Identity();   ///< projection * view
+  Eigen::Vector3f light_dir = Eigen::Vector3f::UnitZ();      ///< the sun's direction (pointing down)
+  Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();    ///< the shadow map's projection * view
+  float light_radius = 1.0f;                                 ///< half the shadow map's side, m
+  std::array<std::vector<Instance>, kRenderGroups> groups;   ///< instances per mesh group
+  bool ground = false;                                       ///< draw the ground plane
+  /// The rectangle of the ground (x0, y0, x1, y1, m) that can be in a drone's shadow; empty
+  /// (x1 < x0) without shadows. Outside it the shadow lookup would return 1 exactly.
+  Eigen::Vector4f shadow_footprint{1.0f, 1.0f, -1.0f, -1.0f};
+  std::vector<LineBatch> lines;                              ///< trails, waypoint paths, the wind arrow
+};
+
+/// What the list depends on besides the snapshot and the camera.
+struct RenderListOptions {
+  int height = 480;        ///< the view's height, pixels (for the on-screen size of a drone)
+  int shadow_size = 2048;  ///< shadow map, texels a side
+};
+
+/// The ground plane's half width, m (a square about the origin at z = 0).
+inline constexpr float kGroundHalf = 200.0f;
+
+/// A drone whose arm spans fewer pixels than this is drawn as hub and arms only.
+inline constexpr double kDetailPixels = 6.0;
+/// A propeller whose radius spans fewer shadow-map texels than this (the PCF kernel's width)
+/// leaves its motors and propellers out of the shadow pass.
+inline constexpr double kShadowDetailTexels = 3.0;
+
+RenderList build_render_list(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look,
+                             const RenderListOptions& options);
+
+}  // namespace dronesim

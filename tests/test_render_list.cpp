@@ -1,0 +1,94 @@
+// The render list (what a view draws) built without OpenGL: instances per mesh and their level
+// of detail, markers, the light and the ground's shadow footprint, the lines.
+#include <gtest/gtest.h>
+
+#include "render/render_list.hpp"
+
+using namespace dronesim;
+
+namespace {
+
+DroneSnapshot drone(const Eigen::Vector3d& p, double arm = 0.25) {
+  DroneSnapshot d;
+  d.p_W = p;
+  d.arm_length = arm;
+  d.prop_radius = 0.1;
+  d.target = p + Eigen::Vector3d(1, 0, 0);
+  d.color = Eigen::Vector3d(0.9, 0.3, 0.2);
+  for (int r = 0; r < 4; ++r) d.rotor_positions.col(r) = arm * Eigen::Vector3d(std::cos(r * M_PI / 2), std::sin(r * M_PI / 2), 0);
+  return d;
+}
+
+Camera camera_at(const Eigen::Vector3d& eye) { return Camera(eye, Eigen::Vector3d(0, 0, 1), 55.0, 640, 480); }
+
+Eigen::Vector3f translation(const Instance& it) { return Eigen::Vector3f(it.model[12], it.model[13], it.model[14]); }
+
+}  // namespace
+
+TEST(RenderList, NearDronesInFullDetailFarOnesAsHubAndArms) {
+  // GIVEN a drone 5 m from the camera and one 2 km away (an arm of a few hundredths of a pixel)
+  Snapshot snap;
+  snap.drones = {drone({0, 0, 1}), drone({2000, 0, 1})};
+  const RenderList list = build_render_list(snap, camera_at({-5, 0, 1}), CameraDesc{}, RenderListOptions{});
+  // THEN both get a hub and four arms, only the near one motors and propellers
+  EXPECT_EQ(list.groups[kBody].size(), 2u);
+  EXPECT_EQ(list.groups[kArm].size(), 8u);
+  EXPECT_EQ(list.groups[kMotor].size() + list.groups[kMotorUnshadowed].size(), 4u);
+  EXPECT_EQ(list.groups[kProp].size() + list.groups[kPropUnshadowed].size(), 4u);
+  for (const Instance& m : list.groups[kMotor]) EXPECT_LT(translation(m).norm(), 5.0f);
+  // AND the body sits where the drone is, in its colour
+  EXPECT_LT((translation(list.groups[kBody][0]) - Eigen::Vector3f(0, 0, 1)).norm(), 1e-6f);
+  EXPECT_FLOAT_EQ(list.groups[kBody][0].color[0], 0.9f);
+}
+
+TEST(RenderList, MarkersAndLinesFollowTheLook) {
+  Snapshot snap;
+  snap.drones = {drone({0, 0, 1})};
+  snap.drones[0].waypoints = {{2, 0, 1}, {2, 2, 1}};
+  snap.drones[0].crashed = true;
+  snap.trails = {{Eigen::Vector3f(0, 0, 0.5f), Eigen::Vector3f(0, 0, 1)}};
+  snap.wind = Eigen::Vector3d(2, 0, 0);
+  CameraDesc look;
+  look.trails = true;
+  const RenderList on = build_render_list(snap, camera_at({-5, 0, 1}), look, RenderListOptions{});
+  // the target and two waypoints get stars; the trail, the waypoint path and the wind arrow lines
+  EXPECT_EQ(on.groups[kStar].size(), 3u);
+  ASSERT_EQ(on.lines.size(), 3u);
+  EXPECT_TRUE(on.lines[0].strip);
+  EXPECT_EQ(on.lines[1].points.size(), 9u);  // target + 2 waypoints
+  EXPECT_FALSE(on.lines[2].strip);           // the arrow: segments
+  // a crashed drone is drawn dark
+  EXPECT_LT(on.groups[kBody][0].color[0], 0.2f);
+  look.targets = false;
+  look.trails = false;
+  look.wind_arrow = false;
+  const RenderList off = build_render_list(snap, camera_at({-5, 0, 1}), look, RenderListOptions{});
+  EXPECT_TRUE(off.groups[kStar].empty());
+  EXPECT_TRUE(off.lines.empty());
+}
+
+TEST(RenderList, ShadowFootprintHoldsEveryDronesShadowAndNothingFar) {
+  // GIVEN two drones 3 m up, 6 m apart, over the ground
+  Snapshot snap;
+  snap.drones = {drone({-3, 0, 3}), drone({3, 0, 3})};
+  const RenderList list = build_render_list(snap, camera_at({-8, -8, 5}), CameraDesc{}, RenderListOptions{});
+  const Eigen::Vector4f& f = list.shadow_footprint;
+  ASSERT_LT(f[0], f[2]);
+  // THEN each drone's shadow centre (down the light direction onto z = 0) lies inside it
+  for (const DroneSnapshot& d : snap.drones) {
+    const Eigen::Vector3f p = d.p_W.cast<float>();
+    const Eigen::Vector2f c = p.head<2>() + list.light_dir.head<2>() * (p.z() / -list.light_dir.z());
+    EXPECT_GT(c.x(), f[0] + 0.3f);
+    EXPECT_LT(c.x(), f[2] - 0.3f);
+    EXPECT_GT(c.y(), f[1] + 0.3f);
+    EXPECT_LT(c.y(), f[3] - 0.3f);
+  }
+  // AND it is not the whole ground: a few metres around them
+  EXPECT_LT(f[2] - f[0], 10.0f);
+  EXPECT_LT(f[3] - f[1], 4.0f);
+  // WITHOUT shadows it is empty
+  CameraDesc look;
+  look.shadows = false;
+  const RenderList none = build_render_list(snap, camera_at({-8, -8, 5}), look, RenderListOptions{});
+  EXPECT_GT(none.shadow_footprint[0], none.shadow_footprint[2]);
+}
