@@ -57,7 +57,6 @@ TEST(Care, DoubleIntegratorWithIdentityWeights) {
 TEST(Care, RandomStabilizableSystemsUpToTwelveStates) {
   std::mt19937 rng(2026);
   std::normal_distribution<double> n;
-  int solved = 0;
   for (int size = 1; size <= 12; ++size) {
     for (int rep = 0; rep < 5; ++rep) {
       const int m = 1 + (rep % 4);
@@ -76,10 +75,11 @@ TEST(Care, RandomStabilizableSystemsUpToTwelveStates) {
       EXPECT_LT((s.P - s.P.transpose()).norm(), 1e-12 * s.P.norm());
       EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s.P).eigenvalues().minCoeff(), 0.0);
       EXPECT_LT(spectral_abscissa(A - B * s.K), 0.0);
-      ++solved;
+      // and the gain is the one of that P: K = R^-1 B^T P
+      const Eigen::MatrixXd K = R.llt().solve(B.transpose() * s.P);
+      EXPECT_LT((s.K - K).norm(), 1e-9 * (1.0 + K.norm())) << "n = " << size << ", m = " << m;
     }
   }
-  EXPECT_EQ(solved, 60);
 }
 
 TEST(Care, LyapunovSolution) {
