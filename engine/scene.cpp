@@ -16,9 +16,6 @@
 #include "config/yaml_map.hpp"
 #include "engine/tunable.hpp"
 
-#ifndef DRONESIM_SOURCE_ROOT
-#define DRONESIM_SOURCE_ROOT "."
-#endif
 
 namespace dronesim {
 namespace fs = std::filesystem;
@@ -55,15 +52,15 @@ bool has_control(const std::string& s) {
   return false;
 }
 
-/// Drones may not start inside one another: their collision boxes (taken level) must not
-/// overlap. Pairs come from a uniform grid of cells as wide as the largest box, so 10^4 drones
-/// are checked in linear time.
 /// Where each drone's position was given, for errors about it.
 struct PositionSource {
   YAML::Mark mark;
   std::string field;  ///< "drones[3].position", "groups[0] (drone swarm_012)"
 };
 
+/// Drones may not start inside one another: their collision boxes (taken level) must not
+/// overlap. Pairs come from a uniform grid of cells as wide as the largest box, so 10^4 drones
+/// are checked in linear time.
 void check_overlaps(const Scene& s, const std::vector<PositionSource>& sources, const std::string& path) {
   double cell = 1e-3;
   for (const DroneDesc& d : s.drones) cell = std::max(cell, 2.0 * d.model->collision_half_extents.maxCoeff());

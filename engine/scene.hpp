@@ -141,7 +141,8 @@ Scene load_scene(const YAML::Node& root, const std::string& path);
 /// starting at `t0` unless it says otherwise; `where` names it in errors. Throws InputError.
 TrajectoryDesc parse_trajectory(const YAML::Node& node, const Eigen::Vector3d& origin, double t0, const std::string& where);
 
-/// Directory holding assets/ (the scene's repository, else the build's source tree).
+/// The model file for `model`: a path (ending in .yaml or holding a '/') relative to the scene
+/// file's folder, or a name looked up as assets/drones/NAME.yaml (config/assets.hpp).
 std::string find_model_file(const std::string& model, const std::string& scene_file);
 
 }  // namespace dronesim

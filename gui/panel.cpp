@@ -449,7 +449,8 @@ void Panel::poles_section(std::size_t f) {
     reach = std::max({reach, std::abs(l.real()), std::abs(l.imag())});
     slowest = std::max(slowest, l.real());
   }
-  // Axes scaled so the widest eigenvalue fits; the origin two thirds to the right.
+  // Axes scaled so the widest eigenvalue fits; the origin three quarters of the way to the right
+  // (stable poles, on the left, need the room).
   const float ox = p0.x + 0.75f * size.x, oy = p0.y + 0.5f * size.y;
   const float scale = static_cast<float>(0.45 * size.y / reach);
   const float scale_x = std::min(scale, static_cast<float>(0.72 * size.x / reach));

@@ -16,9 +16,6 @@
 #include <cstring>
 #include <stdexcept>
 
-#ifndef DRONESIM_SOURCE_ROOT
-#define DRONESIM_SOURCE_ROOT "."
-#endif
 
 namespace dronesim {
 namespace {

@@ -173,7 +173,11 @@ TEST(Window, RealTimeFigureIsSimulatedOverWallTime) {
   panel = std::stod(log.substr(fig + 17));
   const double overall = simulated / elapsed;
   EXPECT_LT(overall, 0.8) << log;  // the case means something: slower than real time
-  EXPECT_NEAR(panel, overall, 0.3 * overall) << log;
+  // Within 0.6x..1.6x of it: the panel measures the last frames, the overall figure includes the
+  // start-up (under the sanitizers a frame takes 1.6 s and the two differ by 35 %); the capped
+  // figure was 2.5x the overall one here, 16x under the sanitizers.
+  EXPECT_GT(panel, 0.6 * overall) << log;
+  EXPECT_LT(panel, 1.6 * overall) << log;
 }
 
 TEST(Window, RunsUnderXvfbAndItsScreenshotIsNotBlank) {
