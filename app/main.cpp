@@ -21,7 +21,7 @@
 #include "gui/window.hpp"
 #include "render/capture.hpp"
 #include "engine/runner.hpp"
-#include "engine/tuning.hpp"
+#include "engine/ziegler_nichols.hpp"
 #include "engine/scene.hpp"
 
 namespace {

@@ -11,7 +11,7 @@ add_library(dronesim_engine
   snapshot.cpp
   runner.cpp
   analyze.cpp
-  tuning.cpp
+  ziegler_nichols.cpp
 )
 target_include_directories(dronesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(dronesim_engine PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")

@@ -23,7 +23,7 @@ dronesim_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS dronesim_engine
 dronesim_test(test_cli SOURCES test_cli.cpp LIBS dronesim_engine)
 add_dependencies(test_cli dronesim)
 dronesim_test(test_lqr SOURCES test_lqr.cpp LIBS dronesim_controllers)
-dronesim_test(test_tuning SOURCES test_tuning.cpp LIBS dronesim_engine)
+dronesim_test(test_ziegler_nichols SOURCES test_ziegler_nichols.cpp LIBS dronesim_engine)
 dronesim_test(test_session SOURCES test_session.cpp LIBS dronesim_engine)
 dronesim_test(test_accuracy SOURCES test_accuracy.cpp LIBS dronesim_engine)
 dronesim_test(test_downwash SOURCES test_downwash.cpp LIBS dronesim_engine)

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "engine/tuning.hpp"
+#include "engine/ziegler_nichols.hpp"
 #include "support.hpp"
 
 using namespace dronesim;

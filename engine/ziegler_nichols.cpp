@@ -1,4 +1,4 @@
-#include "engine/tuning.hpp"
+#include "engine/ziegler_nichols.hpp"
 
 #include <cmath>
 
