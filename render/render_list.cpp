@@ -150,7 +150,26 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
       }
       out.lines.push_back({true, Vec3(1.0f, 0.6f, 0.2f), std::move(pts)});
     }
+    if (snap.ground) {
+      // A drop line from each target to the ground under it: where in depth the star floats.
+      LineBatch drops{false, Vec3(0.75f, 0.5f, 0.2f), {}};
+      for (const DroneSnapshot& d : snap.drones) {
+        const Vec3 t = d.target.cast<float>();
+        if (t.z() > 0.0f) drops.points.insert(drops.points.end(), {t.x(), t.y(), t.z(), t.x(), t.y(), 0.0f});
+      }
+      if (!drops.points.empty()) out.lines.push_back(std::move(drops));
+    }
   }
+  // A crashed drone gets a red cross over it, so a crash in a swarm is seen, not only listed.
+  LineBatch crosses{false, Vec3(0.9f, 0.1f, 0.1f), {}};
+  for (const DroneSnapshot& d : snap.drones) {
+    if (!d.crashed) continue;
+    const Vec3 c = d.p_W.cast<float>() + Vec3(0.0f, 0.0f, 0.02f);
+    const float a = 1.5f * static_cast<float>(d.arm_length);
+    crosses.points.insert(crosses.points.end(), {c.x() - a, c.y() - a, c.z(), c.x() + a, c.y() + a, c.z(),
+                                                 c.x() - a, c.y() + a, c.z(), c.x() + a, c.y() - a, c.z()});
+  }
+  if (!crosses.points.empty()) out.lines.push_back(std::move(crosses));
   const Vec3 wind = snap.wind.cast<float>();
   if (look.wind_arrow && wind.norm() > 1e-3f) {
     // From the look-at point, 0.3 m per m/s, with a two-line head.

@@ -51,12 +51,19 @@ TEST(RenderList, MarkersAndLinesFollowTheLook) {
   CameraDesc look;
   look.trails = true;
   const RenderList on = build_render_list(snap, camera_at({-5, 0, 1}), look, RenderListOptions{});
-  // the target and two waypoints get stars; the trail, the waypoint path and the wind arrow lines
+  // the target and two waypoints get stars; lines: the trail, the waypoint path, the target's
+  // drop line to the ground, the crashed drone's cross, the wind arrow
   EXPECT_EQ(on.groups[kStar].size(), 3u);
-  ASSERT_EQ(on.lines.size(), 3u);
+  ASSERT_EQ(on.lines.size(), 5u);
   EXPECT_TRUE(on.lines[0].strip);
   EXPECT_EQ(on.lines[1].points.size(), 9u);  // target + 2 waypoints
-  EXPECT_FALSE(on.lines[2].strip);           // the arrow: segments
+  const std::vector<float>& drop = on.lines[2].points;
+  ASSERT_EQ(drop.size(), 6u);
+  EXPECT_FLOAT_EQ(drop[2], 1.0f);  // from the target (1, 0, 1) ...
+  EXPECT_FLOAT_EQ(drop[3], 1.0f);
+  EXPECT_FLOAT_EQ(drop[5], 0.0f);  // ... straight down to the ground
+  EXPECT_EQ(on.lines[3].points.size(), 12u);  // the cross: two segments
+  EXPECT_FALSE(on.lines[4].strip);            // the arrow: segments
   // a crashed drone is drawn dark
   EXPECT_LT(on.groups[kBody][0].color[0], 0.2f);
   look.targets = false;
@@ -64,7 +71,9 @@ TEST(RenderList, MarkersAndLinesFollowTheLook) {
   look.wind_arrow = false;
   const RenderList off = build_render_list(snap, camera_at({-5, 0, 1}), look, RenderListOptions{});
   EXPECT_TRUE(off.groups[kStar].empty());
-  EXPECT_TRUE(off.lines.empty());
+  ASSERT_EQ(off.lines.size(), 1u);  // only the crash cross, which does not depend on the look
+  snap.drones[0].crashed = false;
+  EXPECT_TRUE(build_render_list(snap, camera_at({-5, 0, 1}), look, RenderListOptions{}).lines.empty());
 }
 
 TEST(RenderList, ShadowFootprintHoldsEveryDronesShadowAndNothingFar) {
