@@ -500,25 +500,16 @@ const char* const kKeyHelp[][2] = {{"left click", "target for the selection (or 
 
 void Panel::view_overlay(int view_width) {
   // The one-line hint, whether the camera follows, and the F1 help, over the 3D view's top left.
+  if (in_->clicked() && !in_->help_shown() && !in_->following()) return;  // nothing to say
   ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(in_->help_shown() ? 0.85f : 0.45f);
   ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(static_cast<float>(view_width) - 20.0f, 10000.0f));
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                  ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
-  if (in_->clicked() && !in_->help_shown() && !in_->following()) return;  // nothing to say
   ImGui::Begin("##view", nullptr, flags);
   if (in_->help_shown()) {
     ImGui::TextUnformatted("Mouse and keys (F1 or H to close)");
-    if (ImGui::BeginTable("help", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
-      for (const auto& r : kKeyHelp) {
-        ImGui::TableNextRow();
-        ImGui::TableSetColumnIndex(0);
-        ImGui::TextUnformatted(r[0]);
-        ImGui::TableSetColumnIndex(1);
-        ImGui::TextUnformatted(r[1]);
-      }
-      ImGui::EndTable();
-    }
+    keys_section();
   } else if (!in_->clicked()) {
     ImGui::TextUnformatted("Click the ground: the selected drone flies there.  Right-drag: orbit.  Wheel: zoom.  F1: all keys.");
   }
