@@ -36,7 +36,8 @@ struct InputEvent {
   int button = 1;                                   ///< drag: 1 right (orbit), 2 middle (pan)
   Eigen::Vector2d delta = Eigen::Vector2d::Zero();  ///< drag: pixels moved
   double wheel = 0.0;                               ///< wheel: notches, + zooms in
-  std::string key;                                  ///< key: name (space, period, r, f, g, a, tab, p)
+  bool at_cursor = false;                           ///< wheel: zoom towards `pixel` (else the look-at point)
+  std::string key;                                  ///< key: name (known_keys())
   std::string drone;                                ///< set / push: drone name ("" for world fields)
   std::string field;                                ///< set: field name (engine/tunable.hpp)
   FieldValue value;                                 ///< set

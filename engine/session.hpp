@@ -147,6 +147,8 @@ class Session {
   long step_until(double t);
 
   void add_listener(TickListener* listener) { listeners_.push_back(listener); }
+  /// Ticks per telemetry sample (physics_hz / log_hz).
+  long log_every() const { return log_every_; }
   /// Frame k is taken at the tick nearest k / fps of session time (counted across resets).
   void add_frame_sink(FrameSink* sink, double fps);
 

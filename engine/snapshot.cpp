@@ -26,6 +26,9 @@ Snapshot take_snapshot(const World& world) {
     o.target = d.setpoint.p_W;
     o.waypoints.assign(d.waypoints.begin(), d.waypoints.end());
     o.crashed = d.crashed;
+    o.name = d.desc->name;
+    o.weight = m.mass * world.scene().world.gravity;
+    if (d.push_until_tick > world.tick()) o.push_W = d.push_force;
   }
   return s;
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <deque>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -13,6 +14,7 @@ namespace dronesim {
 class World;
 
 struct DroneSnapshot {
+  std::string name;
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();             ///< m
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< attitude
   Eigen::Vector3d color = Eigen::Vector3d::Ones();           ///< RGB in [0, 1]
@@ -23,6 +25,8 @@ struct DroneSnapshot {
   double prop_radius = 0.05;                                 ///< m
   Eigen::Vector3d target = Eigen::Vector3d::Zero();          ///< position setpoint, m
   std::vector<Eigen::Vector3d> waypoints;                    ///< queued after the target, m
+  Eigen::Vector3d push_W = Eigen::Vector3d::Zero();          ///< the push acting now (zero: none), N
+  double weight = 1.0;                                       ///< m g, N (the push arrow's scale)
   bool crashed = false;
   bool selected = false;                                     ///< set by the GUI
 };

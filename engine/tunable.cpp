@@ -49,7 +49,7 @@ FieldValue numbers(const Eigen::VectorXd& v) { return {std::vector<double>(v.dat
 }  // namespace
 
 const std::vector<std::string>& known_keys() {
-  static const std::vector<std::string> keys = {"space", "period", "r", "f", "g", "a", "tab", "p", "v", "f1"};
+  static const std::vector<std::string> keys = {"space", "period", "r", "f", "g", "a", "tab", "p", "v", "c", "f1"};
   return keys;
 }
 

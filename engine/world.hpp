@@ -74,6 +74,8 @@ class World {
 
   std::size_t size() const { return drones_.size(); }
   const DroneRuntime& drone(std::size_t i) const { return drones_[i]; }
+  /// How many of the scene's scripted events (scene().events, in order) have fired so far.
+  std::size_t events_fired() const { return next_event_; }
   btDiscreteDynamicsWorld& bullet() { return *dynamics_; }
 
   // Commands. They take effect from the next step(); the Session calls them at tick boundaries.

@@ -36,6 +36,7 @@ Interaction::Interaction(Session& session, int width, int height)
     : session_(&session), width_(width), height_(height), selected_(session.world().size(), 0) {
   if (!selected_.empty()) selected_[0] = 1;
   configs_.resize(session.world().size());
+  commanded_.assign(session.world().size(), 0);
   for (const DroneDesc& d : session.scene().drones) {
     extent_ = std::max({extent_, d.init.p_W.head<2>().norm(), d.target.head<2>().norm(), d.init.p_W.z(), d.target.z()});
   }
@@ -111,11 +112,26 @@ void Interaction::drag(const InputEvent& e) {
   const double metres_per_pixel = 2.0 * distance_ * std::tan(c.fov_deg() * M_PI / 360.0) / height_;
   if (follow_) follow_ = false;
   look_at_ = c.target() + metres_per_pixel * (-e.delta.x() * right + e.delta.y() * up);
+  clamp_look_at();
+}
+
+void Interaction::clamp_look_at() {
   // The look-at point stays on or above the ground and within a few extents of the scene, so a
-  // pan cannot lose the view in the fog or under the floor.
-  if (ground) look_at_.z() = std::max(look_at_.z(), 0.0);
+  // pan or a zoom cannot lose the view in the fog or under the floor.
+  if (session_->scene().world.ground) look_at_.z() = std::max(look_at_.z(), 0.0);
   const double reach = 4.0 * extent_;
   if (look_at_.head<2>().norm() > reach) look_at_.head<2>() *= reach / look_at_.head<2>().norm();
+}
+
+void Interaction::centre_on_selection() {
+  const std::vector<std::size_t> sel = selection();
+  if (sel.empty()) return;
+  user_camera();
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i : sel) c += session_->world().drone(i).quad->state().p_W;
+  look_at_ = c / static_cast<double>(sel.size());
+  follow_ = false;
+  clamp_look_at();
 }
 
 void Interaction::reset_view() {
@@ -123,9 +139,22 @@ void Interaction::reset_view() {
   follow_ = false;
 }
 
-void Interaction::wheel(double notches) {
+void Interaction::wheel(const InputEvent& e) {
   user_camera();
-  distance_ = std::clamp(distance_ * std::pow(kZoomPerNotch, notches), kMinDistance, 20.0 * extent_);
+  const Camera before = camera();
+  const double d0 = distance_;
+  distance_ = std::clamp(distance_ * std::pow(kZoomPerNotch, e.wheel), kMinDistance, 20.0 * extent_);
+  if (!e.at_cursor || follow_ || e.pixel.x() < 0 || e.pixel.y() < 0 || e.pixel.x() >= width_ || e.pixel.y() >= height_) return;
+  // Towards the cursor: the point under it, on the plane through the look-at point facing the
+  // eye, stays under it. The eye moves to the look-at point by d1/d0, so (similar triangles)
+  // the look-at point moves to that point by the same factor.
+  const Ray ray = before.ray(e.pixel.x(), e.pixel.y());
+  const Eigen::Vector3d f = (before.target() - before.eye()).normalized();
+  const double along = ray.dir.dot(f);
+  if (along <= 1e-6) return;
+  const Eigen::Vector3d under = ray.origin + ((before.target() - ray.origin).dot(f) / along) * ray.dir;
+  look_at_ = under + (distance_ / d0) * (before.target() - under);
+  clamp_look_at();
 }
 
 std::string Interaction::handle(InputEvent e) {
@@ -142,7 +171,7 @@ std::string Interaction::handle(InputEvent e) {
       clicked_ = true;
       break;
     case InputEvent::Kind::drag: drag(e); return {};
-    case InputEvent::Kind::wheel: wheel(e.wheel); return {};
+    case InputEvent::Kind::wheel: wheel(e); return {};
     case InputEvent::Kind::key:
       if (e.key == "p") {
         // A push of the selected drones: recorded as the pushes it makes.
@@ -196,25 +225,13 @@ std::string Interaction::click(const InputEvent& e) {
   }
   const Camera cam(pose.eye, pose.target, pose.fov_deg, pose.width, pose.height);
   const Ray ray = cam.ray(e.pixel.x(), e.pixel.y());
-  const World& w = session_->world();
-
-  // A click on a drone selects it: the nearest drone whose centre is within reach of the ray.
-  int hit = -1;
-  double nearest = 1e300;
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    const Eigen::Vector3d d = w.drone(i).quad->state().p_W - ray.origin;
-    const double along = d.dot(ray.dir);
-    const double reach = std::max(0.12, 1.2 * w.drone(i).quad->model().arm_length());
-    if (along > 0.0 && (d - along * ray.dir).norm() < reach && along < nearest) {
-      nearest = along;
-      hit = static_cast<int>(i);
-    }
-  }
-  if (hit >= 0) {
+  // A click on a drone selects it.
+  if (const std::optional<std::size_t> hit = pick(cam, e.pixel)) {
     if (!e.shift) std::fill(selected_.begin(), selected_.end(), 0);
-    selected_[static_cast<std::size_t>(hit)] = e.shift ? !selected_[static_cast<std::size_t>(hit)] : 1;
+    selected_[*hit] = e.shift ? !selected_[*hit] : 1;
     return {};
   }
+  const World& w = session_->world();
 
   const std::vector<std::size_t> sel = selection();
   if (sel.empty()) return "no drone selected";
@@ -225,8 +242,11 @@ std::string Interaction::click(const InputEvent& e) {
   if (!p) return "the click does not meet the " + std::string(ground_picking_ ? "ground" : "target plane");
   if (ground_picking_) p->z() = base.z();
   const Eigen::Vector3d offset = *p - base;
+  std::string ended;  // the drones whose trajectory this click ends
   for (std::size_t i : sel) {
     const Eigen::Vector3d to = last_point(i) + offset;
+    commanded_[i] = 1;
+    if (!e.shift && w.drone(i).trajectory) ended += (ended.empty() ? "" : ", ") + w.drone(i).desc->name;
     if (e.shift) {
       session_->submit(cmd::AppendWaypoint{i, to});
       plan_[i].push_back(to);
@@ -235,7 +255,31 @@ std::string Interaction::click(const InputEvent& e) {
       plan_[i].assign(1, to);
     }
   }
+  if (!ended.empty()) set_note("the click ended the trajectory of " + ended + ": it holds the clicked target");
   return {};
+}
+
+std::optional<std::size_t> Interaction::pick(const Camera& camera, const Eigen::Vector2d& pixel) const {
+  const Ray ray = camera.ray(pixel.x(), pixel.y());
+  const World& w = session_->world();
+  // The nearest drone whose centre is within reach of the ray.
+  std::optional<std::size_t> hit;
+  double nearest = 1e300;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const Eigen::Vector3d d = w.drone(i).quad->state().p_W - ray.origin;
+    const double along = d.dot(ray.dir);
+    const double reach = std::max(0.12, 1.2 * w.drone(i).quad->model().arm_length());
+    if (along > 0.0 && (d - along * ray.dir).norm() < reach && along < nearest) {
+      nearest = along;
+      hit = i;
+    }
+  }
+  return hit;
+}
+
+void Interaction::set_note(std::string text) {
+  note_ = std::move(text);
+  note_time_ = session_->wall_seconds();
 }
 
 std::string Interaction::key(const std::string& name) {
@@ -251,6 +295,8 @@ std::string Interaction::key(const std::string& name) {
     follow_ = !follow_;
   } else if (name == "v") {
     reset_view();
+  } else if (name == "c") {
+    centre_on_selection();
   } else if (name == "f1") {
     help_ = !help_;
   } else if (name == "g") {
@@ -276,6 +322,7 @@ std::string Interaction::set(const InputEvent& e) {
     WindDesc wind = wind_;
     if (const std::string why = apply_world_field(wind, e.field, e.value); !why.empty()) return e.field + ": " + why;
     wind_ = wind;
+    wind_set_ = true;
     session_->submit(cmd::SetWind{wind});
     return {};
   }
@@ -283,6 +330,7 @@ std::string Interaction::set(const InputEvent& e) {
   if (i < 0) return "no drone named '" + e.drone + "'";
   const auto d = static_cast<std::size_t>(i);
   if (spec->scope == FieldSpec::Scope::drone) {
+    commanded_[d] = 1;
     if (e.field == "target") {
       const Eigen::Vector3d p(e.value.numbers[0], e.value.numbers[1], e.value.numbers[2]);
       session_->submit(cmd::SetTarget{d, p, std::nullopt});
@@ -327,6 +375,7 @@ void Interaction::before_tick(Session& session) {
   // Commands still queued for this boundary keep the plan that includes them.
   if (submitted_ == 0) stale_ = true;
   submitted_ = 0;
+  notice_scripted_events(session);
   while (next_script_ < script_.size() && script_[next_script_].tick <= session.ticks()) {
     InputEvent e = script_[next_script_++];
     std::unique_ptr<std::ofstream> keep;
@@ -335,6 +384,30 @@ void Interaction::before_tick(Session& session) {
     keep.swap(recording_);
     if (!why.empty()) std::fprintf(stderr, "dronesim: t = %.3f s: scripted %s refused: %s\n", session.world().time(), kind_name(e.kind), why.c_str());
   }
+}
+
+void Interaction::notice_scripted_events(Session& session) {
+  // A scene's scripted target, trajectory or wind that lands on what the person set replaces it:
+  // say so, rather than have a click seem ignored.
+  const World& w = session.world();
+  const std::vector<EventDesc>& events = session.scene().events;
+  if (w.events_fired() < events_seen_) events_seen_ = 0;  // a reset: the script starts again
+  std::string replaced;
+  bool wind = false;
+  for (; events_seen_ < w.events_fired(); ++events_seen_) {
+    const EventDesc& ev = events[events_seen_];
+    if (ev.kind == EventDesc::Kind::wind) {
+      wind |= wind_set_;
+    } else if ((ev.kind == EventDesc::Kind::target || ev.kind == EventDesc::Kind::trajectory) && ev.drone >= 0 &&
+               commanded_[static_cast<std::size_t>(ev.drone)]) {
+      const std::string& name = w.drone(static_cast<std::size_t>(ev.drone)).desc->name;
+      if (replaced.find(name) == std::string::npos) replaced += (replaced.empty() ? "" : ", ") + name;
+      commanded_[static_cast<std::size_t>(ev.drone)] = 0;
+    }
+  }
+  if (!replaced.empty()) set_note("the scene's script replaced the target you set for " + replaced);
+  else if (wind) set_note("the scene's script changed the wind you set");
+  if (wind) wind_set_ = false;
 }
 
 void Interaction::record_to(const std::string& path) {

@@ -64,6 +64,14 @@ class Interaction final : public TickListener {
   static constexpr double kZoomPerNotch = 0.88;        ///< distance factor per wheel notch
   static constexpr double kMinDistance = 0.2;          ///< m
   const std::string& last_error() const { return last_error_; }
+  /// A notice for the person (a click ended a trajectory, a scripted event replaced a target they
+  /// set, a screenshot was written): the latest, with the session's wall time it was made at.
+  const std::string& note() const { return note_; }
+  double note_time() const { return note_time_; }
+  void set_note(std::string text);
+  /// The drone whose body the ray through `pixel` passes nearest in front of the camera (within
+  /// reach of its centre), if any.
+  std::optional<std::size_t> pick(const Camera& camera, const Eigen::Vector2d& pixel) const;
   /// The configuration the panel shows for drone i: the last one it asked for that the world took.
   const ctrl::ControllerConfig& config(std::size_t i) {
     refresh();
@@ -81,10 +89,13 @@ class Interaction final : public TickListener {
   std::string key(const std::string& name);
   std::string set(const InputEvent& e);
   void drag(const InputEvent& e);
-  void wheel(double notches);
+  void wheel(const InputEvent& e);
+  void clamp_look_at();  ///< on or above the ground, within a few extents of the scene
+  void centre_on_selection();  ///< key c (and a double click on a drone)
   void user_camera();  ///< takes over the view from the scene camera
   void reset_view();   ///< back to the scene's camera (key v)
   void record(const InputEvent& e);
+  void notice_scripted_events(Session& session);
   void refresh();  ///< when stale, reads targets, queues, configurations and wind back from the world
   int drone_index(const std::string& name) const { return session_->scene().drone_index(name); }
 
@@ -110,6 +121,11 @@ class Interaction final : public TickListener {
   std::size_t next_script_ = 0;
   std::unique_ptr<std::ofstream> recording_;
   std::string last_error_;
+  std::string note_;
+  double note_time_ = -1e300;
+  std::vector<char> commanded_;  ///< per drone: the person has set its target (scripted ones may replace it)
+  bool wind_set_ = false;        ///< the person has set the wind
+  std::size_t events_seen_ = 0;  ///< the world's scripted events already looked at
 };
 
 /// Reads a recording written by Interaction::record_to; `end_tick` gets its last tick.

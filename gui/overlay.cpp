@@ -8,6 +8,7 @@
 namespace dronesim {
 
 PanelOverlay::PanelOverlay(Interaction& input) : panel_(input) {
+  input.session().add_listener(&panel_);
   IMGUI_CHECKVERSION();
   context_ = ImGui::CreateContext();
   ImGui::SetCurrentContext(context_);
@@ -29,7 +30,6 @@ void PanelOverlay::draw(int width, int height, double dt) {
   ImGuiIO& io = ImGui::GetIO();
   io.DisplaySize = ImVec2(static_cast<float>(width), static_cast<float>(height));
   io.DeltaTime = static_cast<float>(dt > 0.0 ? dt : 1.0 / 30.0);
-  panel_.sample();
   ImGui_ImplOpenGL3_NewFrame();
   ImGui::NewFrame();
   panel_.draw(width, height, loop_);

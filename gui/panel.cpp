@@ -18,6 +18,7 @@ namespace {
 
 constexpr double kPlotSeconds = 10.0;
 const ImVec4 kRed(1.0f, 0.35f, 0.3f, 1.0f);
+const ImVec4 kYellow(1.0f, 0.85f, 0.3f, 1.0f);
 const ImU32 kAxisColours[3] = {IM_COL32(230, 80, 70, 255), IM_COL32(90, 190, 90, 255), IM_COL32(90, 140, 240, 255)};
 
 std::string format_value(const FieldValue& v) {
@@ -51,15 +52,19 @@ FieldValue numbers(std::initializer_list<double> v) { return {std::vector<double
 FieldValue vec(const Eigen::VectorXd& v) { return {std::vector<double>(v.data(), v.data() + v.size()), {}}; }
 
 /// A line plot of several series sharing one time axis, with an optional shaded band.
+/// The vertical range spans at least `min_span` (so sub-millimetre noise is not blown up to
+/// fill the plot); its two labels get as many digits as it takes to tell them apart.
 void plot(const char* label, const std::deque<float>& t, std::initializer_list<std::pair<const std::deque<float>*, ImU32>> series,
-          float height, float band_lo = NAN, float band_hi = NAN) {
-  ImGui::TextUnformatted(label);
+          float height, float min_span, float band_lo = NAN, float band_hi = NAN) {
   const ImVec2 size(ImGui::GetContentRegionAvail().x, height);
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   const ImVec2 p1(p0.x + size.x, p0.y + size.y);
   ImDrawList* dl = ImGui::GetWindowDrawList();
   dl->AddRectFilled(p0, p1, IM_COL32(25, 28, 34, 255));
   ImGui::Dummy(size);
+  // The title inside the plot, at its top right (the range's labels are at the left).
+  const ImVec2 title = ImGui::CalcTextSize(label);
+  dl->AddText(ImVec2(std::max(p0.x + 60.0f, p1.x - title.x - 4.0f), p0.y + 1), IM_COL32(150, 160, 175, 255), label);
   if (t.size() < 2) return;
   float lo = 1e30f, hi = -1e30f;
   for (const auto& [s, c] : series) {
@@ -69,7 +74,11 @@ void plot(const char* label, const std::deque<float>& t, std::initializer_list<s
     }
   }
   if (std::isfinite(band_lo)) lo = std::min(lo, band_lo), hi = std::max(hi, band_hi);
-  if (hi - lo < 1e-6f) lo -= 0.5f, hi += 0.5f;
+  if (hi - lo < min_span) {
+    const float mid = 0.5f * (lo + hi);
+    lo = mid - 0.5f * min_span;
+    hi = mid + 0.5f * min_span;
+  }
   const float pad = 0.08f * (hi - lo);
   lo -= pad;
   hi += pad;
@@ -87,11 +96,14 @@ void plot(const char* label, const std::deque<float>& t, std::initializer_list<s
     for (std::size_t k = 0; k < s->size(); ++k) pts.emplace_back(X(t[k]), Y((*s)[k]));
     dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, 0, 1.5f);
   }
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3g", static_cast<double>(hi - pad));
-  dl->AddText(ImVec2(p0.x + 3, p0.y + 1), IM_COL32(180, 180, 180, 255), buf);
-  std::snprintf(buf, sizeof buf, "%.3g", static_cast<double>(lo + pad));
-  dl->AddText(ImVec2(p0.x + 3, p1.y - 14), IM_COL32(180, 180, 180, 255), buf);
+  char top[32], bottom[32];
+  for (int digits = 3; digits <= 8; ++digits) {
+    std::snprintf(top, sizeof top, "%.*g", digits, static_cast<double>(hi - pad));
+    std::snprintf(bottom, sizeof bottom, "%.*g", digits, static_cast<double>(lo + pad));
+    if (std::string(top) != bottom) break;
+  }
+  dl->AddText(ImVec2(p0.x + 3, p0.y + 1), IM_COL32(180, 180, 180, 255), top);
+  dl->AddText(ImVec2(p0.x + 3, p1.y - 14), IM_COL32(180, 180, 180, 255), bottom);
 }
 
 /// The numbers that decide the poles, to know when to recompute them.
@@ -121,6 +133,15 @@ std::vector<std::complex<double>> closed_loop_poles(const ctrl::ControllerConfig
 }
 
 Panel::Panel(Interaction& input) : in_(&input) {}
+
+void Panel::before_tick(Session& session) {
+  if (session.world().tick() % session.log_every() == 0) sample();
+}
+
+float panel_width(int window_width) {
+  const float w = static_cast<float>(window_width);
+  return std::min(0.5f * w, std::clamp(0.32f * w, Panel::kMinWidth, Panel::kMaxWidth));
+}
 
 std::size_t Panel::focus() const {
   const std::vector<std::size_t> sel = in_->selection();
@@ -295,18 +316,23 @@ void Panel::controller_section(std::size_t f) {
   };
   combo("controller", "type", controller_field(c, "type"));
   combo("attitude law", "attitude", controller_field(c, "attitude"));
-  // Sliders span four times the model's defaults; typed values may go up to the hard limits.
-  const auto span = [](const Eigen::Vector3d& v) { return static_cast<float>(std::max(1e-3, 4.0 * v.maxCoeff())); };
+  // Sliders span four times the model's defaults, or further when a typed value (which may go up
+  // to the hard limits) lies beyond: the slider then shows where it is rather than pinned at its end.
+  const auto span = [&](const Eigen::Vector3d& model, const char* name) {
+    const FieldValue now = controller_field(c, name);
+    const double most = now.numbers.empty() ? 0.0 : *std::max_element(now.numbers.begin(), now.numbers.end());
+    return static_cast<float>(std::max({1e-3, 4.0 * model.maxCoeff(), 1.25 * most}));
+  };
   // Gains the drone's controller does not use are greyed out, with the reason in the heading.
   const bool cascaded = c.type == ctrl::ControllerType::cascaded, lqr = c.type == ctrl::ControllerType::lqr;
   const std::string unused = std::string(" (not used by ") + ctrl::to_string(c.type) + ")";
   ImGui::BeginDisabled(!cascaded);
   if (ImGui::TreeNodeEx(("position PID (per axis x, y, z)" + (cascaded ? std::string() : unused) + "###pid").c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
-    field("kp (N/m)", "gains.kp", controller_field(c, "gains.kp"), 0.0f, span(m.position.kp));
-    field("ki (N/(m s))", "gains.ki", controller_field(c, "gains.ki"), 0.0f, span(m.position.ki));
-    field("kd (N/(m/s))", "gains.kd", controller_field(c, "gains.kd"), 0.0f, span(m.position.kd));
+    field("kp (N/m)", "gains.kp", controller_field(c, "gains.kp"), 0.0f, span(m.position.kp, "gains.kp"));
+    field("ki (N/(m s))", "gains.ki", controller_field(c, "gains.ki"), 0.0f, span(m.position.ki, "gains.ki"));
+    field("kd (N/(m/s))", "gains.kd", controller_field(c, "gains.kd"), 0.0f, span(m.position.kd, "gains.kd"));
     field("i_limit (N)", "gains.i_limit", controller_field(c, "gains.i_limit"), 0.0f,
-          static_cast<float>(std::max(1e-3, 4.0 * m.position.i_limit)));
+          span(Eigen::Vector3d::Constant(m.position.i_limit), "gains.i_limit"));
     field("i_zone (m): integrate within", "gains.i_zone", controller_field(c, "gains.i_zone"), 0.01f, 2.0f, true);
     field("tilt_limit (rad)", "gains.tilt_limit", controller_field(c, "gains.tilt_limit"), 0.05f, static_cast<float>(M_PI / 2));
     bool aw = c.position.anti_windup;
@@ -325,8 +351,8 @@ void Panel::controller_section(std::size_t f) {
     ImGui::TreePop();
   }
   if (ImGui::TreeNodeEx("attitude (roll, pitch, yaw)", ImGuiTreeNodeFlags_DefaultOpen)) {
-    field("k_R (N m/rad)", "gains.k_R", controller_field(c, "gains.k_R"), 0.0f, span(m.attitude_gains.k_R));
-    field("k_w (N m/(rad/s))", "gains.k_w", controller_field(c, "gains.k_w"), 0.0f, span(m.attitude_gains.k_w));
+    field("k_R (N m/rad)", "gains.k_R", controller_field(c, "gains.k_R"), 0.0f, span(m.attitude_gains.k_R, "gains.k_R"));
+    field("k_w (N m/(rad/s))", "gains.k_w", controller_field(c, "gains.k_w"), 0.0f, span(m.attitude_gains.k_w, "gains.k_w"));
     ImGui::TreePop();
   }
   ImGui::EndDisabled();
@@ -361,19 +387,44 @@ void Panel::world_section(LoopState& loop) {
   ImGui::Checkbox("as fast as possible", &loop.as_fast_as_possible);
 }
 
-void Panel::plots_section(std::size_t) {
-  const History& h = hist_;
-  // Per axis: the position (solid) over its reference (faint).
-  plot("x and its reference, m", h.t, {{&h.xr, IM_COL32(230, 80, 70, 110)}, {&h.x, kAxisColours[0]}}, 42.0f);
-  plot("y and its reference, m", h.t, {{&h.yr, IM_COL32(90, 190, 90, 110)}, {&h.y, kAxisColours[1]}}, 42.0f);
-  plot("z and its reference, m", h.t, {{&h.zr, IM_COL32(90, 140, 240, 110)}, {&h.z, kAxisColours[2]}}, 42.0f);
-  plot("tilt (orange) and attitude error (white), deg", h.t, {{&h.tilt, IM_COL32(240, 160, 60, 255)}, {&h.att_err, IM_COL32(230, 230, 230, 255)}},
-       60.0f);
-  plot("thrust, N", h.t, {{&h.thrust, IM_COL32(200, 120, 240, 255)}}, 50.0f);
-  const QuadrotorModel& m = in_->session().world().drone(hist_drone_ == static_cast<std::size_t>(-1) ? 0 : hist_drone_).quad->model();
-  plot("rotor speeds w1..w4, rad/s (shaded: beyond w_min, w_max)", h.t,
-       {{&h.w[0], kAxisColours[0]}, {&h.w[1], kAxisColours[1]}, {&h.w[2], kAxisColours[2]}, {&h.w[3], IM_COL32(230, 200, 60, 255)}},
-       70.0f, static_cast<float>(m.w_min), static_cast<float>(m.w_max));
+void Panel::plots_window(int width, int height) {
+  // Its own window, movable, resizable and collapsible (or closed: the panel's checkbox), first
+  // placed in the 3D view's lower left, where the default cameras leave the foreground ground
+  // (placed again when the window's size changes), so gains and their effect are seen together
+  // without scrolling.
+  const float pw = panel_width(width);
+  const float w = std::min(kPlotsWidth, std::max(200.0f, 0.45f * (static_cast<float>(width) - pw)));
+  const float h = std::min(480.0f, 0.5f * static_cast<float>(height));
+  const ImGuiCond when = (width != plots_placed_w_ || height != plots_placed_h_) ? ImGuiCond_Always : ImGuiCond_Appearing;
+  plots_placed_w_ = width;
+  plots_placed_h_ = height;
+  ImGui::SetNextWindowPos(ImVec2(8.0f, static_cast<float>(height) - h - 8.0f), when);
+  ImGui::SetNextWindowSize(ImVec2(w, h), when);
+  ImGui::SetNextWindowBgAlpha(0.8f);
+  const World& world = in_->session().world();
+  const std::size_t drone = hist_drone_ < world.size() ? hist_drone_ : 0;
+  const std::string title = "Plots: " + world.drone(drone).desc->name + " (last 10 s)###plots";
+  if (!ImGui::Begin(title.c_str(), &show_plots_, ImGuiWindowFlags_NoFocusOnAppearing)) {
+    ImGui::End();
+    return;
+  }
+  const History& hs = hist_;
+  // The rest of the window's height, shared out by weight.
+  const float avail = std::max(180.0f, ImGui::GetContentRegionAvail().y - 6.0f * ImGui::GetStyle().ItemSpacing.y - 4.0f);
+  const auto rows = [&](float weight) { return avail * weight / 7.0f; };
+  // Per axis: the position (solid) over its reference (faint), at least 10 cm tall.
+  plot("x, reference (faint), m", hs.t, {{&hs.xr, IM_COL32(230, 80, 70, 110)}, {&hs.x, kAxisColours[0]}}, rows(1.0f), 0.1f);
+  plot("y, m", hs.t, {{&hs.yr, IM_COL32(90, 190, 90, 110)}, {&hs.y, kAxisColours[1]}}, rows(1.0f), 0.1f);
+  plot("z, m", hs.t, {{&hs.zr, IM_COL32(90, 140, 240, 110)}, {&hs.z, kAxisColours[2]}}, rows(1.0f), 0.1f);
+  plot("tilt (orange), att. error, deg", hs.t,
+       {{&hs.tilt, IM_COL32(240, 160, 60, 255)}, {&hs.att_err, IM_COL32(230, 230, 230, 255)}}, rows(1.3f), 2.0f);
+  const QuadrotorModel& m = world.drone(drone).quad->model();
+  plot("thrust, N", hs.t, {{&hs.thrust, IM_COL32(200, 120, 240, 255)}}, rows(1.2f),
+       static_cast<float>(0.1 * m.mass * world.scene().world.gravity));
+  plot("rotor speeds, rad/s (red: beyond limits)", hs.t,
+       {{&hs.w[0], kAxisColours[0]}, {&hs.w[1], kAxisColours[1]}, {&hs.w[2], kAxisColours[2]}, {&hs.w[3], IM_COL32(230, 200, 60, 255)}},
+       rows(1.5f), 1.0f, static_cast<float>(m.w_min), static_cast<float>(m.w_max));
+  ImGui::End();
 }
 
 void Panel::metrics_section(std::size_t f, LoopState& loop) {
@@ -412,7 +463,11 @@ void Panel::metrics_section(std::size_t f, LoopState& loop) {
   }
   // One line kept for the latest note (a refused input, or the session's last message), blank
   // when there is none: a refusal no longer pushes the panel down under the cursor.
+  // A note (a click that ended a trajectory, a script that replaced a target, a screenshot) shows
+  // for kNoteSeconds.
+  constexpr double kNoteSeconds = 6.0;
   if (!in_->last_error().empty()) ImGui::TextColored(kRed, "input refused: %s", in_->last_error().c_str());
+  else if (!in_->note().empty() && s.wall_seconds() - in_->note_time() < kNoteSeconds) ImGui::TextColored(kYellow, "%s", in_->note().c_str());
   else if (!s.messages().empty()) ImGui::TextColored(kRed, "%s", s.messages().back().c_str());
   else ImGui::TextUnformatted("");
 }
@@ -483,7 +538,9 @@ const char* const kKeyHelp[][2] = {{"left click", "target for the selection (or 
                                    {"shift + left click", "append a waypoint"},
                                    {"right drag", "orbit"},
                                    {"middle drag, ctrl + right drag", "pan"},
-                                   {"wheel", "zoom"},
+                                   {"wheel", "zoom towards the cursor"},
+                                   {"double click on a drone", "centre the view on it (C: on the selection)"},
+                                   {"ctrl + left drag on a drone", "pull it with a spring to the cursor"},
                                    {"F", "follow the selection"},
                                    {"V", "reset the view to the scene's camera"},
                                    {"G", "click picks the ground / the target plane"},
@@ -493,6 +550,7 @@ const char* const kKeyHelp[][2] = {{"left click", "target for the selection (or 
                                    {"P", "push the selection"},
                                    {"A", "select all"},
                                    {"Tab", "select the next drone"},
+                                   {"F12", "screenshot (PNG in --out DIR, else here)"},
                                    {"F1 / H", "this help"},
                                    {"Esc", "quit"}};
 
@@ -513,7 +571,7 @@ void Panel::view_overlay(int view_width) {
   } else if (!in_->clicked()) {
     ImGui::TextUnformatted("Click the ground: the selected drone flies there.  Right-drag: orbit.  Wheel: zoom.  F1: all keys.");
   }
-  if (in_->following()) ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.2f, 1.0f), "FOLLOWING the selection (F: stop, V: reset view)");
+  if (in_->following()) ImGui::TextColored(kYellow, "FOLLOWING the selection (F: stop, V: reset view)");
   ImGui::End();
 }
 
@@ -538,8 +596,9 @@ void Panel::draw(int width, int height, LoopState& loop) {
     active_.clear();
     last_focus_ = f;
   }
-  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(width) - kWidth, 0.0f), ImGuiCond_Always);
-  ImGui::SetNextWindowSize(ImVec2(kWidth, static_cast<float>(height)), ImGuiCond_Always);
+  const float pw = panel_width(width);
+  ImGui::SetNextWindowPos(ImVec2(static_cast<float>(width) - pw, 0.0f), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(pw, static_cast<float>(height)), ImGuiCond_Always);
   ImGui::Begin("dronesim", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   if (in_->session().world().size() == 0) {
     ImGui::End();
@@ -550,12 +609,50 @@ void Panel::draw(int width, int height, LoopState& loop) {
   if (ImGui::CollapsingHeader("Target", ImGuiTreeNodeFlags_DefaultOpen)) target_section(f);
   if (ImGui::CollapsingHeader("Controller", ImGuiTreeNodeFlags_DefaultOpen)) controller_section(f);
   if (ImGui::CollapsingHeader("Poles at hover", ImGuiTreeNodeFlags_DefaultOpen)) poles_section(f);
-  if (ImGui::CollapsingHeader("Plots (last 10 s)", ImGuiTreeNodeFlags_DefaultOpen)) plots_section(f);
   if (ImGui::CollapsingHeader("World", ImGuiTreeNodeFlags_DefaultOpen)) world_section(loop);
   if (ImGui::CollapsingHeader("Mouse and keys")) keys_section();
+  ImGui::Checkbox("plots window", &show_plots_);
+  ImGui::SameLine();
   if (ImGui::Button("Quit (Esc)")) loop.quit = true;
   ImGui::End();
-  if (loop.fps > 0.0) view_overlay(width - static_cast<int>(kWidth));
+  if (show_plots_) plots_window(width, height);
+  if (loop.fps > 0.0) view_overlay(width - static_cast<int>(pw));
+}
+
+void Panel::draw_view_marks(const ViewMarks& marks) const {
+  // Over the GL view, under every ImGui window. The camera's pixels are framebuffer pixels;
+  // ImGui's are window pixels.
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const ImVec2 fb = ImGui::GetIO().DisplayFramebufferScale;
+  const auto screen = [&](const Eigen::Vector3f& p) -> std::optional<ImVec2> {
+    const std::optional<Eigen::Vector2d> px = marks.camera.project(p.cast<double>());
+    if (!px) return std::nullopt;
+    return ImVec2(static_cast<float>(px->x()) / fb.x, static_cast<float>(px->y()) / fb.y);
+  };
+  const auto colour = [](const Eigen::Vector3f& c, int alpha) {
+    const Eigen::Vector3f k = 255.0f * c.cwiseMax(0.0f).cwiseMin(1.0f);
+    return IM_COL32(static_cast<int>(k.x()), static_cast<int>(k.y()), static_cast<int>(k.z()), alpha);
+  };
+  if (marks.list) {
+    // Specks: a ring in the drone's colour (a minimum on-screen size).
+    for (const Label& m : marks.list->markers) {
+      if (const auto at = screen(m.at)) dl->AddCircle(*at, 7.0f, colour(m.colour, 230), 0, 2.0f);
+    }
+    for (const Label& l : marks.list->labels) {
+      const auto at = screen(l.at);
+      if (!at) continue;
+      const ImVec2 size = ImGui::CalcTextSize(l.text.c_str());
+      const ImVec2 p(at->x - 0.5f * size.x, at->y - size.y - 2.0f);
+      dl->AddRectFilled(ImVec2(p.x - 2, p.y - 1), ImVec2(p.x + size.x + 2, p.y + size.y + 1), IM_COL32(0, 0, 0, 110), 3.0f);
+      dl->AddText(p, colour(l.colour, 255), l.text.c_str());
+    }
+  }
+  if (marks.drag_from && marks.drag_to) {
+    const ImVec2 a(static_cast<float>(marks.drag_from->x()) / fb.x, static_cast<float>(marks.drag_from->y()) / fb.y);
+    const ImVec2 b(static_cast<float>(marks.drag_to->x()) / fb.x, static_cast<float>(marks.drag_to->y()) / fb.y);
+    dl->AddLine(a, b, IM_COL32(255, 140, 40, 255), 2.0f);
+    dl->AddCircleFilled(b, 4.0f, IM_COL32(255, 140, 40, 255));
+  }
 }
 
 }  // namespace dronesim

@@ -9,10 +9,12 @@
 #include <complex>
 #include <deque>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gui/interaction.hpp"
+#include "render/render_list.hpp"
 
 namespace dronesim {
 
@@ -39,16 +41,36 @@ struct LoopState {
 /// not re-made every frame).
 double next_render_scale(double scale, double fps);
 
-class Panel {
+/// What the window draws over the 3D view besides the panel (all in the view's pixels).
+struct ViewMarks {
+  const RenderList* list = nullptr;  ///< the view's labels and markers
+  Camera camera;                     ///< the camera the list was built with
+  std::optional<Eigen::Vector2d> drag_from, drag_to;  ///< a Ctrl + drag push: drone and cursor
+};
+
+/// The panel's width for a window `window_width` pixels wide: about a third of it, within
+/// [kMinWidth, kMaxWidth] (and never more than half the window).
+float panel_width(int window_width);
+
+/// The panel listens to the session (its owner adds it, as the Interaction): the plots take every
+/// sample at the telemetry's log rate, however fast frames are drawn (one sample per frame
+/// aliased fast dynamics at low frame rates).
+class Panel final : public TickListener {
  public:
-  static constexpr float kWidth = 430.0f;  ///< pixels, at the right edge of the window
+  static constexpr float kMinWidth = 360.0f, kMaxWidth = 560.0f;  ///< pixels, at the right edge
+  static constexpr float kPlotsWidth = 400.0f;  ///< the plots' own window at most, first placed over the view's lower left
 
   explicit Panel(Interaction& input);
+  Panel(const Panel&) = delete;
+  Panel& operator=(const Panel&) = delete;
 
-  /// Extends the plots with the world's current state (call once per drawn frame).
-  void sample();
-  /// Builds the panel for a window of width x height pixels.
+  void before_tick(Session& session) override;
+  /// Builds the panel (and the plots window) for a window of width x height pixels.
   void draw(int width, int height, LoopState& loop);
+  /// Labels, markers and the push line over the 3D view (between NewFrame and Render).
+  void draw_view_marks(const ViewMarks& marks) const;
+  /// Samples in the plots now (the last 10 s of the selected drone).
+  std::size_t plot_samples() const { return hist_.t.size(); }
 
  private:
   struct History {
@@ -59,7 +81,8 @@ class Panel {
   void target_section(std::size_t focus);
   void controller_section(std::size_t focus);
   void world_section(LoopState& loop);
-  void plots_section(std::size_t focus);
+  void sample();
+  void plots_window(int width, int height);
   void metrics_section(std::size_t focus, LoopState& loop);
   void poles_section(std::size_t focus);
   void keys_section();
@@ -80,6 +103,8 @@ class Panel {
   double hist_last_t_ = -1.0;
   std::vector<double> poles_key_;
   std::vector<std::complex<double>> poles_;
+  bool show_plots_ = true;
+  int plots_placed_w_ = -1, plots_placed_h_ = -1;  ///< the window size the plots window was placed for
 };
 
 /// The closed-loop eigenvalues at hover of a controller configuration on a vehicle.

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "gui/display_lost.hpp"
 #include "gui/interaction.hpp"
 #include "gui/overlay.hpp"
 #include "gui/panel.hpp"
@@ -35,19 +36,40 @@ struct WindowInput {
   double press_x = 0, press_y = 0;  ///< where the left button went down, window pixels
   bool left_down = false;
   double scale = 1.0;               ///< framebuffer pixels per window pixel
+  double last_click_time = -1e9;    ///< for double clicks
+  Eigen::Vector2d last_click = Eigen::Vector2d::Zero();
+  std::optional<std::size_t> dragged{};  ///< Ctrl + left drag: the drone being pulled
+  bool screenshot = false;          ///< F12 asked for one
 };
 
 WindowInput& state(GLFWwindow* w) { return *static_cast<WindowInput*>(glfwGetWindowUserPointer(w)); }
+
+/// Two clicks this close in time (s) and place (pixels) are a double click.
+constexpr double kDoubleClickSeconds = 0.35, kDoubleClickPixels = 6.0;
 
 void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
   WindowInput& s = state(w);
   if (button != GLFW_MOUSE_BUTTON_LEFT) return;
   double x = 0, y = 0;
   glfwGetCursorPos(w, &x, &y);
+  const Eigen::Vector2d pixel = Eigen::Vector2d(x, y) * s.scale;
   if (action == GLFW_PRESS) {
     s.left_down = !ImGui::GetIO().WantCaptureMouse;
     s.press_x = x;
     s.press_y = y;
+    // Ctrl + left press on a drone: drag it by a spring to the cursor (MuJoCo's perturbation).
+    if (s.left_down && (mods & GLFW_MOD_CONTROL)) s.dragged = s.input->pick(s.input->camera(), pixel);
+    return;
+  }
+  if (s.dragged) {
+    // Let go: the pull ends at the next tick (a zero push for one tick replaces it).
+    InputEvent e;
+    e.kind = InputEvent::Kind::push;
+    e.drone = s.input->session().world().drone(*s.dragged).desc->name;
+    e.duration = 1e-9;
+    s.input->handle(e);
+    s.dragged.reset();
+    s.left_down = false;
     return;
   }
   // A click is a press and release in the 3D view that barely moved.
@@ -56,17 +78,35 @@ void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
   if (std::hypot(x - s.press_x, y - s.press_y) > 4.0) return;
   InputEvent e;
   e.kind = InputEvent::Kind::click;
-  e.pixel = Eigen::Vector2d(x, y) * s.scale;
+  e.pixel = pixel;
   e.shift = (mods & GLFW_MOD_SHIFT) != 0;
+  const std::optional<std::size_t> on_drone = s.input->pick(s.input->camera(), pixel);
   s.input->handle(e);
+  // A double click on a drone centres the view on it.
+  const double t = glfwGetTime();
+  if (on_drone && t - s.last_click_time < kDoubleClickSeconds && (pixel - s.last_click).norm() < kDoubleClickPixels * s.scale) {
+    InputEvent c;
+    c.kind = InputEvent::Kind::key;
+    c.key = "c";
+    s.input->handle(c);
+    s.last_click_time = -1e9;
+    return;
+  }
+  s.last_click_time = t;
+  s.last_click = pixel;
 }
 
 void on_scroll(GLFWwindow* w, double, double dy) {
   if (ImGui::GetIO().WantCaptureMouse) return;
+  WindowInput& s = state(w);
+  double x = 0, y = 0;
+  glfwGetCursorPos(w, &x, &y);
   InputEvent e;
   e.kind = InputEvent::Kind::wheel;
   e.wheel = dy;
-  state(w).input->handle(e);
+  e.pixel = Eigen::Vector2d(x, y) * s.scale;
+  e.at_cursor = true;
+  s.input->handle(e);
 }
 
 void on_key(GLFWwindow* w, int key, int, int action, int) {
@@ -83,6 +123,8 @@ void on_key(GLFWwindow* w, int key, int, int action, int) {
     case GLFW_KEY_TAB: name = "tab"; break;
     case GLFW_KEY_P: name = "p"; break;
     case GLFW_KEY_V: name = "v"; break;
+    case GLFW_KEY_C: name = "c"; break;
+    case GLFW_KEY_F12: s.screenshot = true; return;
     case GLFW_KEY_F1:
     case GLFW_KEY_H: name = "f1"; break;
     case GLFW_KEY_ESCAPE: s.loop->quit = true; return;
@@ -101,6 +143,44 @@ Image read_window(int width, int height) {
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
   return from_gl_rgba(raw.data(), width, height);
+}
+
+/// Pulls drone i towards the point under the cursor on the plane through it facing the camera,
+/// with a spring of kPullPerS2 per metre per kilogram (MuJoCo's Ctrl + drag perturbation), at most
+/// kMaxPullWeights of its weight. Renewed every frame; kPullSeconds outlasts a slow frame.
+void pull(Interaction& input, std::size_t i, const Camera& camera, const Eigen::Vector2d& cursor) {
+  constexpr double kPullPerS2 = 20.0, kMaxPullWeights = 2.0, kPullSeconds = 0.25;
+  const World& w = input.session().world();
+  const DroneRuntime& d = w.drone(i);
+  const Eigen::Vector3d p = d.quad->state().p_W;
+  const Ray ray = camera.ray(cursor.x(), cursor.y());
+  const Eigen::Vector3d f = (camera.target() - camera.eye()).normalized();
+  const double along = ray.dir.dot(f);
+  if (along <= 1e-6) return;
+  const Eigen::Vector3d to = ray.origin + ((p - ray.origin).dot(f) / along) * ray.dir;
+  const double m = d.desc->model->mass, cap = kMaxPullWeights * m * w.scene().world.gravity;
+  Eigen::Vector3d force = kPullPerS2 * m * (to - p);
+  if (force.norm() > cap) force *= cap / force.norm();
+  InputEvent e;
+  e.kind = InputEvent::Kind::push;
+  e.drone = d.desc->name;
+  e.force = force;
+  e.duration = kPullSeconds;
+  input.handle(e);
+}
+
+/// Writes the window's image as DIR/screenshot-NNN.png (the run's --out folder, else the working
+/// folder as dronesim-SCENE-NNN.png); returns the note for the panel.
+std::string save_screenshot(const Image& image, const std::string& out_dir, const std::string& scene, int n) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%03d.png", n);
+  const std::string path = out_dir.empty() ? "dronesim-" + scene + "-" + name : out_dir + "/screenshot-" + name;
+  try {
+    write_png(path, image);
+  } catch (const std::exception& e) {
+    return std::string("screenshot not written: ") + e.what();
+  }
+  return "screenshot written: " + path;
 }
 
 std::string& last_glfw_error() {
@@ -149,7 +229,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
   Session session(scene, so);
   int fb_w = 0, fb_h = 0;
   glfwGetFramebufferSize(window, &fb_w, &fb_h);
-  const auto view_width = [&](int w) { return std::max(64, w - static_cast<int>(Panel::kWidth)); };
+  const auto view_width = [&](int w) { return std::max(64, w - static_cast<int>(panel_width(w))); };
   Interaction input(session, view_width(fb_w), fb_h);
   input.add_script(scene.inputs);
   session.add_listener(&input);
@@ -172,6 +252,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330");
   Panel panel(input);
+  session.add_listener(&panel);
   Renderer renderer(RenderOptions{view_width(fb_w), fb_h, 1024}, default_mesh_dir());
   {
     const char* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
@@ -186,11 +267,18 @@ int run_window(const Scene& scene, const GuiOptions& options) {
   const double hz = scene.world.physics_hz;
   double last = now(), ticks_due = 0.0, fps_since = last, sim_since = session.world().time();
   long frames = 0, fps_frames = 0;
+  int screenshots = 0;
   std::vector<double> frame_times;
   double prev_x = 0, prev_y = 0;
   glfwGetCursorPos(window, &prev_x, &prev_y);
   const double start = now();
   bool interrupted = false;
+  // The window killed from outside: the files are completed as an interrupted run's.
+  on_display_lost([&] {
+    input.close_recording();
+    session.finish(true);
+    std::fprintf(stderr, "dronesim: the files hold the run up to t = %.3f s\n", session.world().time());
+  });
   while (!glfwWindowShouldClose(window) && !loop.quit && (options.max_frames < 0 || frames < options.max_frames)) {
     if (options.interrupted && options.interrupted()) {
       interrupted = true;
@@ -247,7 +335,15 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     Snapshot snap = take_snapshot(session.world());
     trails.record(snap, scene.camera.trail_seconds);
     mark_selection(snap, input);
-    renderer.draw(snap, input.camera(snap), scene.camera);
+    const Camera camera = input.camera(snap);
+    const RenderList list = renderer.render_list(snap, camera, scene.camera);
+    renderer.draw(list);
+    ViewMarks marks{&list, camera, std::nullopt, std::nullopt};
+    if (callbacks.dragged) marks.drag_from = camera.project(snap.drones[*callbacks.dragged].p_W);
+    if (marks.drag_from) {
+      marks.drag_to = Eigen::Vector2d(x, y) * callbacks.scale;
+      pull(input, *callbacks.dragged, camera, *marks.drag_to);
+    }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb_w, fb_h);
     glClearColor(0.1f, 0.1f, 0.12f, 1.0f);
@@ -255,10 +351,10 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     renderer.blit_to_window(view_width(fb_w), fb_h);
     glViewport(0, 0, fb_w, fb_h);
 
-    panel.sample();
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
+    panel.draw_view_marks(marks);
     panel.draw(fb_w, fb_h, loop);
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -280,8 +376,13 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     if (options.max_frames > 0 && frames == options.max_frames && !options.screenshot.empty()) {
       write_png(options.screenshot, read_window(fb_w, fb_h));
     }
+    if (callbacks.screenshot) {
+      callbacks.screenshot = false;
+      input.set_note(save_screenshot(read_window(fb_w, fb_h), options.out_dir, scene.name, ++screenshots));
+    }
     glfwSwapBuffers(window);
   }
+  on_display_lost({});
   const double elapsed = now() - start;
   input.close_recording();
   session.finish(interrupted);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace dronesim {
 namespace {
@@ -30,6 +31,18 @@ Instance instance(const Mat4& model, const Vec3& color, float emissive) {
   std::copy(color.data(), color.data() + 3, it.color);
   it.emissive = emissive;
   return it;
+}
+
+/// A segment from a to b with a two-line head `head` long (independent segments).
+LineBatch arrow(const Vec3& a, const Vec3& b, float head, const Vec3& colour) {
+  const Vec3 along = (b - a).normalized();
+  Vec3 side = along.cross(Vec3::UnitZ());
+  if (side.norm() < 1e-3f) side = along.cross(Vec3::UnitX());  // a vertical arrow
+  side = 0.5f * head * side.normalized();
+  const Vec3 back = b - head * along;
+  LineBatch out{false, colour, {}};
+  for (const Vec3& p : {a, b, b, Vec3(back + side), b, Vec3(back - side)}) out.points.insert(out.points.end(), {p.x(), p.y(), p.z()});
+  return out;
 }
 
 }  // namespace
@@ -76,7 +89,10 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     // Level of detail: a drone whose arm spans under kDetailPixels on screen is drawn as hub
     // and arms only (its motors and propellers would be sub-pixel); swarms stay cheap to watch.
     const double depth = std::max(Camera::kNear, (d.p_W - camera.eye()).dot(forward));
-    const bool detailed = d.arm_length * focal_px / depth >= kDetailPixels;
+    const double arm_px = d.arm_length * focal_px / depth;
+    const bool detailed = arm_px >= kDetailPixels;
+    // Markers go by the view's own pixels (options.height may be a scaled-down render target's).
+    if (arm_px * camera.height() / options.height < kMarkerPixels) out.markers.push_back({p, color, d.name});
     // The same in the shadow map: a propeller spanning less than the PCF kernel (3 texels) leaves
     // no shape in the shadow, so its motors and propellers are left out of the shadow pass.
     const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
@@ -106,11 +122,15 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
             transform(Eigen::AngleAxisf(face, Vec3::UnitZ()).toRotationMatrix(), tp, Vec3::Constant(scale * size)), c, 0.55f));
       };
       star(d.target, d.selected ? 1.3f : 1.0f, d.selected ? Vec3(1.0f, 0.85f, 0.1f) : Vec3(1.0f, 0.55f, 0.05f));
+      if (n <= kLabelAllTargets || d.selected) {
+        out.labels.push_back({d.target.cast<float>() + Vec3(0.0f, 0.0f, 1.2f * size), Vec3(1.0f, 0.85f, 0.4f), d.name + " target"});
+      }
       for (const Eigen::Vector3d& w : d.waypoints) star(w, 0.6f, Vec3(1.0f, 0.7f, 0.3f));
     }
   }
 
   out.ground = snap.ground;
+  out.shadows = look.shadows;
   if (snap.ground && look.shadows && n > 0) {
   // The drones' shadow footprint on z = 0: each drone's bounding sphere carried down the light
   // direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach (two
@@ -172,13 +192,23 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
   if (!crosses.points.empty()) out.lines.push_back(std::move(crosses));
   const Vec3 wind = snap.wind.cast<float>();
   if (look.wind_arrow && wind.norm() > 1e-3f) {
-    // From the look-at point, 0.3 m per m/s, with a two-line head.
+    // From the look-at point, 0.3 m per m/s.
     const Vec3 a = camera.target().cast<float>() + Vec3(0, 0, 0.8f), b = a + 0.3f * wind;
-    const Vec3 back = -(b - a).normalized() * 0.2f;
-    const Vec3 side = (b - a).normalized().cross(Vec3::UnitZ()) * 0.1f;
-    out.lines.push_back({false, Vec3(0.1f, 0.3f, 0.8f), {a.x(), a.y(), a.z(), b.x(), b.y(), b.z(), b.x(), b.y(), b.z(), b.x() + back.x() + side.x(),
-                b.y() + back.y() + side.y(), b.z() + back.z(), b.x(), b.y(), b.z(), b.x() + back.x() - side.x(),
-                b.y() + back.y() - side.y(), b.z() + back.z()}});
+    out.lines.push_back(arrow(a, b, 0.2f, Vec3(0.1f, 0.3f, 0.8f)));
+    char text[48];
+    std::snprintf(text, sizeof text, "wind %.2g m/s", static_cast<double>(wind.norm()));
+    out.labels.push_back({b, Vec3(0.55f, 0.7f, 1.0f), text});
+  }
+  // A push acting on a drone: an orange arrow along the force, its length in the drone's weights.
+  for (const DroneSnapshot& d : snap.drones) {
+    const Vec3 f = d.push_W.cast<float>();
+    if (!(f.norm() > 1e-9f)) continue;
+    const float weights = std::min(4.0f, f.norm() / static_cast<float>(std::max(1e-9, d.weight)));
+    const Vec3 a = d.p_W.cast<float>(), b = a + std::max(0.05f, kPushArrowPerWeight * weights) * f.normalized();
+    out.lines.push_back(arrow(a, b, 0.3f * (b - a).norm(), Vec3(1.0f, 0.5f, 0.1f)));
+    char text[64];
+    std::snprintf(text, sizeof text, "push %.2g N", static_cast<double>(f.norm()));
+    out.labels.push_back({b, Vec3(1.0f, 0.6f, 0.2f), text});
   }
   return out;
 }

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -36,6 +37,13 @@ struct LineBatch {
   std::vector<float> points;        ///< x, y, z per point
 };
 
+/// Text at a point of the view (the window draws it with ImGui; headless frames draw none).
+struct Label {
+  Eigen::Vector3f at = Eigen::Vector3f::Zero();  ///< world, m
+  Eigen::Vector3f colour = Eigen::Vector3f::Ones();
+  std::string text;
+};
+
 struct RenderList {
   Eigen::Vector3f eye = Eigen::Vector3f::Zero();             ///< the camera's position
   Eigen::Matrix4f view_proj = Eigen::Matrix4f::Identity();   ///< projection * view
@@ -44,10 +52,14 @@ struct RenderList {
   float light_radius = 1.0f;                                 ///< half the shadow map's side, m
   std::array<std::vector<Instance>, kRenderGroups> groups;   ///< instances per mesh group
   bool ground = false;                                       ///< draw the ground plane
+  bool shadows = false;                                      ///< run the shadow pass
   /// The rectangle of the ground (x0, y0, x1, y1, m) that can be in a drone's shadow; empty
   /// (x1 < x0) without shadows. Outside it the shadow lookup would return 1 exactly.
   Eigen::Vector4f shadow_footprint{1.0f, 1.0f, -1.0f, -1.0f};
-  std::vector<LineBatch> lines;                              ///< trails, waypoint paths, the wind arrow
+  std::vector<LineBatch> lines;                              ///< trails, waypoint paths, the wind and push arrows
+  std::vector<Label> labels;                                 ///< the wind arrow's, the targets', the pushes'
+  /// Drones whose arm spans under kMarkerPixels on screen (specks): the window rings them.
+  std::vector<Label> markers;
 };
 
 /// What the list depends on besides the snapshot and the camera.
@@ -61,6 +73,13 @@ inline constexpr float kGroundHalf = 200.0f;
 
 /// A drone whose arm spans fewer pixels than this is drawn as hub and arms only.
 inline constexpr double kDetailPixels = 6.0;
+/// A drone whose arm spans fewer pixels than this is ringed by a marker in the window.
+inline constexpr double kMarkerPixels = 5.0;
+/// Targets are labelled with their drone's name for scenes of up to this many drones (else only
+/// the selected drones' targets are).
+inline constexpr std::size_t kLabelAllTargets = 8;
+/// A push arrow is this long per weight of the drone pushed, m (at most 4 weights' length).
+inline constexpr float kPushArrowPerWeight = 0.5f;
 /// A propeller whose radius spans fewer shadow-map texels than this (the PCF kernel's width)
 /// leaves its motors and propellers out of the shadow pass.
 inline constexpr double kShadowDetailTexels = 3.0;

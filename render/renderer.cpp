@@ -291,15 +291,22 @@ int ground_geometry(const Eigen::Vector4f& inner, std::vector<float>& out) {
 
 }  // namespace
 
-void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc& look) {
+RenderList Renderer::render_list(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) const {
+  return build_render_list(snapshot, camera, look, RenderListOptions{options_.height, options_.shadow_size});
+}
+
+void Renderer::draw(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) {
+  draw(render_list(snapshot, camera, look));
+}
+
+void Renderer::draw(const RenderList& list) {
   Gpu& g = *gpu_;
-  const RenderList list = build_render_list(snap, camera, look, RenderListOptions{options_.height, options_.shadow_size});
   const auto& groups = list.groups;
   const Vec3& eye = list.eye;
   const Mat4& view_proj = list.view_proj;
   const Vec3& light_dir = list.light_dir;
   const Mat4& light_vp = list.light_vp;
-  const std::size_t n = snap.drones.size();
+  const std::size_t n = groups[kBody].size();
 
   const MeshGpu* meshes[kRenderGroups] = {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.motor, &g.prop};
   // One buffer for every instance, group after group.
@@ -326,7 +333,7 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   // Shadow pass: markers cast no shadow.
   // Profiling: DRONESIM_SKIP_PASSES with s (shadow map), g (ground), d (drones) leaves them out.
   static const char* skip = std::getenv("DRONESIM_SKIP_PASSES") ? std::getenv("DRONESIM_SKIP_PASSES") : "";
-  if (look.shadows && !strchr(skip, 's')) {
+  if (list.shadows && !strchr(skip, 's')) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
     glViewport(0, 0, options_.shadow_size, options_.shadow_size);
     glClear(GL_DEPTH_BUFFER_BIT);
@@ -375,7 +382,7 @@ void Renderer::draw(const Snapshot& snap, const Camera& camera, const CameraDesc
   glUniformMatrix4fv(g.mesh_light_vp, 1, GL_FALSE, light_vp.data());
   glUniform3fv(g.mesh_light_dir, 1, light_dir.data());
   glUniform3fv(g.mesh_eye, 1, eye.data());
-  glUniform1i(g.mesh_shadows, look.shadows ? 1 : 0);
+  glUniform1i(g.mesh_shadows, list.shadows ? 1 : 0);
   glUniform1i(g.mesh_shadow_map, 0);
   if (!strchr(skip, 'd')) for (int k = 0; k < kRenderGroups; ++k) draw_group(k);
 

@@ -15,6 +15,7 @@
 #include "engine/snapshot.hpp"
 #include "engine/world.hpp"
 #include "render/camera.hpp"
+#include "render/render_list.hpp"
 #include "render/image.hpp"
 
 namespace dronesim {
@@ -35,6 +36,10 @@ class Renderer {
   /// Draws the snapshot into the renderer's framebuffer (left bound, so that a panel can be
   /// drawn over it before read_back). `look` gives what to show (shadows, targets, trails, wind).
   void draw(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look);
+  /// The same in two steps: the view's render list (no GL), then its passes (the window reads
+  /// the list's labels and markers to draw them over the view).
+  RenderList render_list(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) const;
+  void draw(const RenderList& list);
   /// The framebuffer's pixels, top row first.
   Image read_back() const;
   /// Binds the framebuffer and sets the viewport to it (for drawing an overlay).

@@ -12,11 +12,11 @@ xdotool search --sync --name "dronesim" >/dev/null
 sleep 1.5
 hold() { xdotool mousedown "$1"; sleep 0.15; xdotool mouseup "$1"; sleep 0.3; }
 key() { xdotool keydown "$1"; sleep 0.15; xdotool keyup "$1"; sleep 0.3; }
-xdotool mousemove 250 420; sleep 0.3; hold 1
-xdotool keydown shift; xdotool mousemove 420 380; sleep 0.3; hold 1; xdotool keyup shift
+xdotool mousemove 520 330; sleep 0.3; hold 1
+xdotool keydown shift; xdotool mousemove 600 300; sleep 0.3; hold 1; xdotool keyup shift
 key space; sleep 0.5; key space
 xdotool mousemove 300 300; sleep 0.2; hold 4
 xdotool mousedown 3; for x in 310 320 330 340; do xdotool mousemove $x 300; sleep 0.08; done; xdotool mouseup 3; sleep 0.3
-xdotool mousemove 200 450; sleep 0.3; hold 1
+xdotool mousemove 470 420; sleep 0.3; hold 1
 sleep 1; key Escape  # quits (the recording gets its end line); --max-frames is only a safety net
 wait "$pid"

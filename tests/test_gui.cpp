@@ -116,12 +116,12 @@ TEST(Window, ScaledViewStillFillsTheWindow) {
   ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
   const Image img = read_png(shot);
   ASSERT_EQ(img.width, 1280);
-  // The view's sky at the top left and the ground at the bottom left are both drawn (not the
-  // window's dark clear colour): the half-size image reached the whole view.
+  // The view's sky at the top left and the ground along the bottom (right of the plots window)
+  // are both drawn (not the window's dark clear colour): the half-size image reached the whole view.
   const auto brightness = [&](int x, int y) { const auto* p = img.at(x, y); return p[0] + p[1] + p[2]; };
   EXPECT_GT(brightness(10, 10), 300);
-  EXPECT_GT(brightness(10, 790), 300);
-  EXPECT_GT(brightness(800, 790), 300);
+  EXPECT_GT(brightness(500, 790), 300);
+  EXPECT_GT(brightness(850, 790), 300);
   EXPECT_GT(not_blank(img), 0.3);
 }
 
@@ -150,6 +150,50 @@ TEST(Window, SigintAndSigtermCompleteTheFiles) {
       EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
     }
   }
+}
+
+TEST(Window, KilledFromOutsideStillCompletesTheFiles) {
+  // The window's X connection killed by another client (xdotool windowkill, as xkill): Xlib's
+  // I/O error ends the process, but only after telemetry.csv and summary.json are complete
+  // ("interrupted": true); before, an empty telemetry.csv.tmp was left.
+  ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
+  ASSERT_TRUE(on_path("xdotool")) << "xdotool is missing (tools/setup.sh installs it)";
+  test::TempDir dir("window_killed");
+  const std::string out = dir.str() + "/out";
+  const std::string script = dir.write("go.sh", std::string(DRONESIM_BINARY) + " gui --max-frames 100000 --out " + out + " > " +
+                                                    dir.str() + "/log.txt 2>&1 &\npid=$!\nwid=$(xdotool search --sync --name dronesim)\n"
+                                                    "sleep 2\nxdotool windowkill $wid\nwait $pid\necho $? > " + dir.str() + "/rc\n");
+  ASSERT_EQ(shell("timeout 300 xvfb-run -a -n 89 -s '-screen 0 1280x800x24' sh " + script), 0);
+  const std::string log = test::read_file(dir.str() + "/log.txt");
+  EXPECT_EQ(std::stoi(test::read_file(dir.str() + "/rc")), 1) << log;
+  EXPECT_NE(log.find("display connection was lost"), std::string::npos) << log;
+  const std::string summary = test::read_file(out + "/summary.json");
+  EXPECT_NE(summary.find("\"interrupted\": true"), std::string::npos) << summary;
+  const std::string telemetry = test::read_file(out + "/telemetry.csv");
+  EXPECT_GT(std::count(telemetry.begin(), telemetry.end(), '\n'), 100);
+  for (const auto& entry : std::filesystem::directory_iterator(out)) EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+}
+
+TEST(Panel, PlotsTakeEverySampleAtTheLogRateWithoutFrames) {
+  // At 1 kHz physics and a 100 Hz log, one simulated second gives the plots 100 samples (101
+  // with t = 0) whether or not a frame is drawn: one per frame aliased fast dynamics.
+  const Scene s = load_scene(test::source_path("tests/scenes/render_panel.yaml"));
+  Session session(s, SessionOptions{});
+  Interaction input(session, 640, 480);
+  Panel panel(input);
+  session.add_listener(&panel);
+  ASSERT_EQ(session.log_every(), std::lround(s.world.physics_hz / s.world.log_hz));
+  session.step_until(1.0);
+  const double expected = 1.0 * s.world.log_hz;
+  EXPECT_GE(static_cast<double>(panel.plot_samples()), expected);
+  EXPECT_LE(static_cast<double>(panel.plot_samples()), expected + 1.0);
+}
+
+TEST(Panel, WidthFollowsTheWindow) {
+  EXPECT_FLOAT_EQ(panel_width(1280), 0.32f * 1280);
+  EXPECT_FLOAT_EQ(panel_width(3000), Panel::kMaxWidth);
+  EXPECT_FLOAT_EQ(panel_width(900), Panel::kMinWidth);
+  EXPECT_FLOAT_EQ(panel_width(500), 250.0f);  // never more than half a small window
 }
 
 TEST(Window, RealTimeFigureIsSimulatedOverWallTime) {

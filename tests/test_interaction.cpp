@@ -325,3 +325,67 @@ TEST(ViewCamera, EyeStaysAboveTheGroundAndTheViewCannotBeLost) {
   in.handle(v);
   EXPECT_TRUE(in.help_shown());
 }
+
+TEST(ViewCamera, ZoomGoesTowardsTheCursorAndCKeyCentresOnTheSelection) {
+  const Scene s = scene_with("");
+  Flight f = start(s);
+  Interaction& in = *f.input;
+  // GIVEN the point on the look-at plane under pixel (500, 120)
+  const Camera before = in.camera();
+  const Eigen::Vector3d forward = (before.target() - before.eye()).normalized();
+  const Ray r0 = before.ray(500, 120);
+  const Eigen::Vector3d under = r0.origin + ((before.target() - r0.origin).dot(forward) / r0.dir.dot(forward)) * r0.dir;
+  // WHEN the wheel zooms in two notches there
+  InputEvent wheel;
+  wheel.kind = InputEvent::Kind::wheel;
+  wheel.wheel = 2.0;
+  wheel.pixel = Eigen::Vector2d(500, 120);
+  wheel.at_cursor = true;
+  in.handle(wheel);
+  // THEN the eye came closer by kZoomPerNotch^2 and that point is still under the same pixel
+  const Camera after = in.camera();
+  EXPECT_NEAR((after.eye() - after.target()).norm(), std::pow(Interaction::kZoomPerNotch, 2) * (before.eye() - before.target()).norm(), 1e-9);
+  const std::optional<Eigen::Vector2d> px = after.project(under);
+  ASSERT_TRUE(px.has_value());
+  EXPECT_NEAR(px->x(), 500.0, 1e-6);
+  EXPECT_NEAR(px->y(), 120.0, 1e-6);
+  // AND the look-at point moved towards it (not a zoom to the centre)
+  EXPECT_LT((after.target() - under).norm(), (before.target() - under).norm());
+  // WHEN C is pressed with d1 selected
+  InputEvent sel;
+  sel.kind = InputEvent::Kind::select;
+  sel.names = {"d1"};
+  in.handle(sel);
+  InputEvent c;
+  c.kind = InputEvent::Kind::key;
+  c.key = "c";
+  in.handle(c);
+  // THEN the view looks at d1, from the same distance
+  EXPECT_LT((in.camera().target() - f.session->world().drone(1).quad->state().p_W).norm(), 1e-9);
+  EXPECT_NEAR((in.camera().eye() - in.camera().target()).norm(), (after.eye() - after.target()).norm(), 1e-9);
+}
+
+TEST(Notes, AClickThatEndsATrajectoryAndAScriptThatReplacesATargetAreSaid) {
+  // GIVEN d0 on a circle trajectory and a scripted target for d0 at t = 0.5 s
+  const Scene s = scene_with(R"(
+events:
+  - {t: 0.01, drone: d0, trajectory: {type: circle, radius: 1, period: 8, loop: true}}
+  - {t: 0.5, drone: d0, target: [1, 1, 1.5]}
+)");
+  Flight f = start(s);
+  Interaction& in = *f.input;
+  f.session->step_until(0.1);
+  ASSERT_TRUE(f.session->world().drone(0).trajectory.has_value());
+  EXPECT_TRUE(in.note().empty());
+  // WHEN the person clicks the ground for d0
+  InputEvent click;
+  click.kind = InputEvent::Kind::click;
+  click.pixel = Eigen::Vector2d(300, 300);
+  ASSERT_EQ(in.handle(click), "");
+  // THEN the note says the trajectory ended
+  EXPECT_NE(in.note().find("ended the trajectory of d0"), std::string::npos) << in.note();
+  // WHEN the scripted target lands at 0.5 s
+  f.session->step_until(0.6);
+  // THEN the note says the script replaced the person's target
+  EXPECT_NE(in.note().find("script replaced the target you set for d0"), std::string::npos) << in.note();
+}

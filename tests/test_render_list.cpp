@@ -101,3 +101,40 @@ TEST(RenderList, ShadowFootprintHoldsEveryDronesShadowAndNothingFar) {
   const RenderList none = build_render_list(snap, camera_at({-8, -8, 5}), look, RenderListOptions{});
   EXPECT_GT(none.shadow_footprint[0], none.shadow_footprint[2]);
 }
+
+TEST(RenderList, LabelsForTheWindAndTargetsMarkersForSpecksArrowsForPushes) {
+  // GIVEN a near drone (named), a Crazyflie-sized one 40 m off, a push on the first and a wind
+  Snapshot snap;
+  snap.drones = {drone({0, 0, 1}), drone({40, 0, 1}, 0.046)};
+  snap.drones[0].name = "near";
+  snap.drones[1].name = "far";
+  snap.drones[0].weight = 10.0;
+  snap.drones[0].push_W = Eigen::Vector3d(0, 20, 0);  // two weights sideways
+  snap.wind = Eigen::Vector3d(0, 1.5, 0);
+  const RenderList list = build_render_list(snap, camera_at({-5, 0, 1}), CameraDesc{}, RenderListOptions{});
+  // THEN the far drone (under kMarkerPixels on screen: 0.046 m at 45 m is about 0.5 px) is ringed, the near one not
+  ASSERT_EQ(list.markers.size(), 1u);
+  EXPECT_EQ(list.markers[0].text, "far");
+  EXPECT_LT((list.markers[0].at - Eigen::Vector3f(40, 0, 1)).norm(), 1e-5f);
+  // AND with two drones (under kLabelAllTargets) both targets are labelled, the wind and the push too
+  std::vector<std::string> texts;
+  for (const Label& l : list.labels) texts.push_back(l.text);
+  EXPECT_NE(std::find(texts.begin(), texts.end(), "near target"), texts.end());
+  EXPECT_NE(std::find(texts.begin(), texts.end(), "far target"), texts.end());
+  EXPECT_NE(std::find(texts.begin(), texts.end(), "wind 1.5 m/s"), texts.end());
+  EXPECT_NE(std::find(texts.begin(), texts.end(), "push 20 N"), texts.end());
+  // AND the push arrow runs from the drone along the force, kPushArrowPerWeight per weight
+  const LineBatch& push = list.lines.back();
+  ASSERT_EQ(push.points.size(), 18u);  // shaft and a two-line head
+  EXPECT_FLOAT_EQ(push.points[0], 0.0f);
+  EXPECT_NEAR(push.points[4], 2.0f * kPushArrowPerWeight, 1e-6f);  // the tip's y
+  EXPECT_NEAR(push.points[3], 0.0f, 1e-6f);
+  // AND past kLabelAllTargets drones only the selected drones' targets are labelled
+  Snapshot many;
+  for (int i = 0; i < 12; ++i) many.drones.push_back(drone({0, 2.0 * i, 1}));
+  for (int i = 0; i < 12; ++i) many.drones[i].name = "d" + std::to_string(i);
+  many.drones[5].selected = true;
+  const RenderList crowd = build_render_list(many, camera_at({-5, 0, 1}), CameraDesc{}, RenderListOptions{});
+  ASSERT_EQ(crowd.labels.size(), 1u);
+  EXPECT_EQ(crowd.labels[0].text, "d5 target");
+}

@@ -9,7 +9,7 @@ packages=(
   libbullet-dev libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
   libepoxy-dev libegl-dev libgl1-mesa-dri libassimp-dev libpng-dev
-  libimgui-dev libstb-dev libglfw3-dev
+  libimgui-dev libstb-dev libglfw3-dev libx11-dev
   xvfb xauth xdotool
   python3 python3-dev python3-numpy python3-pytest pybind11-dev parallel gnuplot-nox
 )
