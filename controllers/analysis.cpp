@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "controllers/linearize.hpp"
+#include "controllers/lqr.hpp"
 
 namespace dronesim::ctrl {
 
@@ -90,6 +91,19 @@ Eigen::MatrixXd cascaded_closed_loop(const ControllerConfig& config, const Vehic
     return zd;
   };
   return numerical_jacobian(F, Eigen::VectorXd::Zero(15));
+}
+
+std::vector<std::complex<double>> closed_loop_poles(const ControllerConfig& c, const VehicleParams& vehicle) {
+  Eigen::MatrixXd A;
+  if (c.type == ControllerType::cascaded) {
+    A = cascaded_closed_loop(c, vehicle);
+  } else {
+    const LqrDesign d = design_hover_lqr(vehicle, c.lqr);
+    if (c.type == ControllerType::open_loop || c.type == ControllerType::external) A = d.plant.A;
+    else if (d.care.ok) A = d.A - d.B * d.K;
+    else return {};
+  }
+  return analyse_eigenvalues(A).eigenvalues;
 }
 
 }  // namespace dronesim::ctrl

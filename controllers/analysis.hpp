@@ -30,4 +30,9 @@ const char* to_string(Stability s);
 /// taken as continuous (their rates and the motor lag are left out), the D-term filter too.
 Eigen::MatrixXd cascaded_closed_loop(const ControllerConfig& config, const VehicleParams& vehicle);
 
+/// The closed-loop eigenvalues at hover that a configuration flies with: the cascaded loop's
+/// (cascaded_closed_loop), LQR's A - B K (empty when the CARE has no stabilising solution), and
+/// for open-loop and external control the plant's own (nothing closes the loop).
+std::vector<std::complex<double>> closed_loop_poles(const ControllerConfig& config, const VehicleParams& vehicle);
+
 }  // namespace dronesim::ctrl

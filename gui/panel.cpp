@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include "controllers/analysis.hpp"
-#include "controllers/lqr.hpp"
 #include "engine/tunable.hpp"
 
 namespace dronesim {
@@ -118,19 +117,6 @@ std::vector<double> poles_key(const ctrl::ControllerConfig& c) {
 }
 
 }  // namespace
-
-std::vector<std::complex<double>> closed_loop_poles(const ctrl::ControllerConfig& c, const ctrl::VehicleParams& vehicle) {
-  Eigen::MatrixXd A;
-  if (c.type == ctrl::ControllerType::cascaded) {
-    A = ctrl::cascaded_closed_loop(c, vehicle);
-  } else {
-    const ctrl::LqrDesign d = ctrl::design_hover_lqr(vehicle, c.lqr);
-    if (c.type == ctrl::ControllerType::open_loop || c.type == ctrl::ControllerType::external) A = d.plant.A;
-    else if (d.care.ok) A = d.A - d.B * d.K;
-    else return {};
-  }
-  return ctrl::analyse_eigenvalues(A).eigenvalues;
-}
 
 Panel::Panel(Interaction& input) : in_(&input) {}
 
@@ -492,7 +478,7 @@ void Panel::poles_section(std::size_t f) {
   if (key != poles_key_) {
     poles_key_ = key;
     const World& w = in_->session().world();
-    poles_ = closed_loop_poles(c, w.drone(f).desc->model->vehicle(w.scene().world.gravity));
+    poles_ = ctrl::closed_loop_poles(c, w.drone(f).desc->model->vehicle(w.scene().world.gravity));
   }
   const ImVec2 size(ImGui::GetContentRegionAvail().x, 170.0f);
   const ImVec2 p0 = ImGui::GetCursorScreenPos(), p1(p0.x + size.x, p0.y + size.y);

@@ -107,7 +107,5 @@ class Panel final : public TickListener {
   int plots_placed_w_ = -1, plots_placed_h_ = -1;  ///< the window size the plots window was placed for
 };
 
-/// The closed-loop eigenvalues at hover of a controller configuration on a vehicle.
-std::vector<std::complex<double>> closed_loop_poles(const ctrl::ControllerConfig& config, const ctrl::VehicleParams& vehicle);
 
 }  // namespace dronesim

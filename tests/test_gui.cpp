@@ -196,6 +196,43 @@ TEST(Panel, WidthFollowsTheWindow) {
   EXPECT_FLOAT_EQ(panel_width(500), 250.0f);  // never more than half a small window
 }
 
+TEST(Window, HelpOverlayCameraLimitsAndNoShortcutsWhileTyping) {
+  ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
+  ASSERT_TRUE(on_path("xdotool")) << "xdotool is missing (tools/setup.sh installs it)";
+  test::TempDir dir("window_keys");
+  const std::string rec = dir.str() + "/keys.jsonl", out = dir.str() + "/out";
+  const std::string cmd = "timeout 300 xvfb-run -a -n 87 -s '-screen 0 1280x800x24' " + test::source_path("tests/gui_keys.sh") + " " +
+                          DRONESIM_BINARY + " " + test::source_path("scenes/click_demo.yaml") + " " + rec + " " + out + " > " +
+                          dir.str() + "/log.txt 2>&1";
+  ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
+  const std::string recording = test::read_file(rec);
+  // The typed target reached the field (spaces and all) and was set ...
+  EXPECT_NE(recording.find("\"field\":\"target\""), std::string::npos) << recording;
+  EXPECT_NE(recording.find("[2.0,2.0,1.5]"), std::string::npos) << recording;
+  // ... F1 reached the window twice; "a" and the spaces typed into the field fired no shortcut
+  long f1 = 0;
+  for (std::size_t at = 0; (at = recording.find("\"key\":\"f1\"", at)) != std::string::npos; ++at) ++f1;
+  EXPECT_EQ(f1, 2) << recording;
+  EXPECT_EQ(recording.find("\"key\":\"a\""), std::string::npos) << recording;
+  EXPECT_EQ(recording.find("\"key\":\"space\""), std::string::npos) << recording;
+  const auto mean = [](const Image& img, int x0, int y0, int x1, int y1) {
+    double sum = 0;
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) sum += img.at(x, y)[0] + img.at(x, y)[1] + img.at(x, y)[2];
+    }
+    return sum / ((x1 - x0) * (y1 - y0));
+  };
+  // Screenshot 1: the help overlay darkens the view's top left (the sky there is bright)
+  const Image help = read_png(out + "/screenshot-001.png");
+  ASSERT_EQ(help.width, 1024);
+  EXPECT_LT(mean(help, 20, 60, 400, 120), 250.0);
+  // Screenshot 2: after dragging the eye towards the underside, the view's bottom is still
+  // ground (bright), the top sky: the eye stayed above the ground
+  const Image low = read_png(out + "/screenshot-002.png");
+  EXPECT_GT(mean(low, 420, 600, 600, 630), 300.0);
+  EXPECT_GT(mean(low, 420, 100, 600, 140), 400.0);
+}
+
 TEST(Window, RealTimeFigureIsSimulatedOverWallTime) {
   // 1000 drones: frames of about a quarter second, the simulation well below real time. The
   // panel's figure must agree with the session's own clock over the run (simulated seconds over

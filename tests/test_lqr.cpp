@@ -222,3 +222,28 @@ TEST(CascadedClosedLoop, Lee2010GainsNeedTheRateFeedForward) {
   c.attitude_gains.k_w = Eigen::Vector3d::Constant(2.54);
   EXPECT_EQ(analyse_eigenvalues(cascaded_closed_loop(c, v)).stability, Stability::unstable);
 }
+
+TEST(ClosedLoopPoles, FollowTheControllerTypeTheDroneFlies) {
+  // The panel's pole plot and any other caller get the same choice from controllers/analysis:
+  // cascaded -> the 15-state cascaded loop; LQR -> A - B K of the motor-lag design (16 states);
+  // open loop -> the plant's own 12 (all at 0 for a drag-free hover: nothing is closed).
+  ControllerConfig c;
+  c.position.kp = {12, 12, 12};
+  c.position.ki = {1.5, 1.5, 8};
+  c.position.kd = {6, 6, 6};
+  c.attitude_gains.k_R = {2.25, 2.25, 1.15};
+  c.attitude_gains.k_w = {0.24, 0.24, 0.23};
+  const VehicleParams v = seed_vehicle();
+  const auto cascaded = closed_loop_poles(c, v);
+  EXPECT_EQ(cascaded, analyse_eigenvalues(cascaded_closed_loop(c, v)).eigenvalues);
+  c.type = ControllerType::lqr;
+  const LqrDesign d = design_hover_lqr(v, c.lqr);
+  ASSERT_TRUE(d.care.ok);
+  const auto lqr = closed_loop_poles(c, v);
+  EXPECT_EQ(lqr.size(), static_cast<std::size_t>(d.A.rows()));
+  for (const auto& l : lqr) EXPECT_LT(l.real(), 0.0);
+  c.type = ControllerType::open_loop;
+  const auto open = closed_loop_poles(c, v);
+  EXPECT_EQ(open.size(), 12u);
+  EXPECT_EQ(open, analyse_eigenvalues(d.plant.A).eigenvalues);
+}
