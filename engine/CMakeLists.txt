@@ -6,6 +6,7 @@ add_library(dronesim_engine
   telemetry.cpp
   session.cpp
   downwash.cpp
+  separation.cpp
   swarm.cpp
   tunable.cpp
   snapshot.cpp

@@ -3,17 +3,15 @@
 #include "config/assets.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <random>
 #include <set>
 
-#include "controllers/assignment.hpp"
 #include "controllers/lqr.hpp"
 #include "config/controller_config.hpp"
 #include "config/yaml_map.hpp"
+#include "engine/swarm.hpp"
 #include "engine/tunable.hpp"
 
 
@@ -58,47 +56,23 @@ struct PositionSource {
   std::string field;  ///< "drones[3].position", "groups[0] (drone swarm_012)"
 };
 
-/// Drones may not start inside one another: their collision boxes (taken level) must not
-/// overlap. Pairs come from a uniform grid of cells as wide as the largest box, so 10^4 drones
-/// are checked in linear time.
+/// Drones may not start inside one another (engine/swarm.hpp's first_overlap), nor farther than
+/// kMaxCoordinate from the origin; the first drone in order that breaks either is reported.
 void check_overlaps(const Scene& s, const std::vector<PositionSource>& sources, const std::string& path) {
-  double cell = 1e-3;
-  for (const DroneDesc& d : s.drones) cell = std::max(cell, 2.0 * d.model->collision_half_extents.maxCoeff());
-  std::map<std::array<long long, 3>, std::vector<std::size_t>> grid;
-  const auto key = [&](const Eigen::Vector3d& p) {
-    return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / cell)),
-                                    static_cast<long long>(std::floor(p.y() / cell)),
-                                    static_cast<long long>(std::floor(p.z() / cell))};
+  const auto fail = [&](std::size_t i, const std::string& what) {
+    const YAML::Mark m = sources[i].mark;
+    throw InputError(path, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, sources[i].field, what);
   };
-  for (std::size_t i = 0; i < s.drones.size(); ++i) {
-    const DroneDesc& a = s.drones[i];
-    // Also what keeps the cell index below within a long long.
-    if (a.init.p_W.cwiseAbs().maxCoeff() > kMaxCoordinate) {
-      const YAML::Mark m = sources[i].mark;
-      throw InputError(path, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, sources[i].field,
-                       "farther than 1e6 m from the origin");
-    }
-    const auto k = key(a.init.p_W);
-    for (long long dx = -1; dx <= 1; ++dx) {
-      for (long long dy = -1; dy <= 1; ++dy) {
-        for (long long dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
-          if (it == grid.end()) continue;
-          for (std::size_t j : it->second) {
-            const DroneDesc& b = s.drones[j];
-            const Eigen::Vector3d gap = (a.init.p_W - b.init.p_W).cwiseAbs() -
-                                        (a.model->collision_half_extents + b.model->collision_half_extents);
-            if ((gap.array() < 0.0).all()) {
-              const YAML::Mark m = sources[i].mark;
-              throw InputError(path, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, sources[i].field,
-                               "overlaps drone '" + b.name + "' (their collision boxes intersect)");
-            }
-          }
-        }
-      }
-    }
-    grid[k].push_back(i);
+  // Also what keeps the grid's cell indices within a long long.
+  std::size_t far = s.drones.size();
+  for (std::size_t i = 0; i < s.drones.size() && far == s.drones.size(); ++i) {
+    if (s.drones[i].init.p_W.cwiseAbs().maxCoeff() > kMaxCoordinate) far = i;
   }
+  const std::vector<DroneDesc> near(s.drones.begin(), s.drones.begin() + static_cast<long>(far));
+  if (const auto hit = first_overlap(near)) {
+    fail(hit->first, "overlaps drone '" + s.drones[hit->second].name + "' (their collision boxes intersect)");
+  }
+  if (far < s.drones.size()) fail(far, "farther than 1e6 m from the origin");
 }
 
 Eigen::Quaterniond read_attitude(const YamlMap& d) {
@@ -361,58 +335,50 @@ DroneDesc read_drone(const YamlMap& d, std::size_t i, const std::string& path, c
   return dd;
 }
 
-/// The slots of a layout, in order. Errors at the group's keys.
-std::vector<Eigen::Vector3d> layout_slots(const YamlMap& g, std::size_t count) {
+/// A layout's keys (a group's, or a formation change's). Errors at their place.
+LayoutDesc read_layout(const YamlMap& g) {
+  LayoutDesc out;
   const std::string layout = g.string("layout", "grid");
   const Eigen::Vector3d center = g.vec3("center", Eigen::Vector3d::Zero());
   const double altitude = g.number("altitude", 1.0);
-  const Eigen::Vector3d base(center.x(), center.y(), center.z() + altitude);
-  std::vector<Eigen::Vector3d> out;
-  const auto n = static_cast<double>(count);
+  out.base = Eigen::Vector3d(center.x(), center.y(), center.z() + altitude);
   if (layout == "grid" || layout == "line") {
-    const double spacing = g.positive("spacing", 1.0);
-    const auto cols = layout == "line" ? count : static_cast<std::size_t>(std::ceil(std::sqrt(n)));
-    const std::size_t rows = (count + cols - 1) / cols;
-    for (std::size_t k = 0; k < count; ++k) {
-      const double x = (static_cast<double>(k % cols) - 0.5 * static_cast<double>(cols - 1)) * spacing;
-      const double y = (static_cast<double>(k / cols) - 0.5 * static_cast<double>(rows - 1)) * spacing;
-      out.push_back(base + Eigen::Vector3d(x, y, 0.0));
-    }
+    out.kind = layout == "grid" ? LayoutDesc::Kind::grid : LayoutDesc::Kind::line;
+    out.spacing = g.positive("spacing", 1.0);
   } else if (layout == "circle" || layout == "helix") {
-    // Default radius: the spacing between neighbours along the circle.
-    const double spacing = g.positive("spacing", 1.0);
-    const double radius = g.positive("radius", std::max(spacing, spacing * n / (2.0 * M_PI)));
-    const double rise = layout == "helix" ? g.number("rise", 0.3) : 0.0;  // m per drone
-    const double per_turn = layout == "helix" ? g.positive("per_turn", 8.0) : n;
-    for (std::size_t k = 0; k < count; ++k) {
-      const double th = 2.0 * M_PI * static_cast<double>(k) / per_turn;
-      out.push_back(base + Eigen::Vector3d(radius * std::cos(th), radius * std::sin(th), rise * static_cast<double>(k)));
+    out.kind = layout == "circle" ? LayoutDesc::Kind::circle : LayoutDesc::Kind::helix;
+    out.spacing = g.positive("spacing", 1.0);
+    if (g.has("radius")) out.radius = g.positive("radius");
+    if (out.kind == LayoutDesc::Kind::helix) {
+      out.rise = g.number("rise", 0.3);
+      out.per_turn = g.positive("per_turn", 8.0);
     }
   } else if (layout == "random") {
-    // Uniform in the box [center + min, center + max] above the altitude, at least `spacing`
-    // apart (rejection sampling with the group's own seed: the same scene gives the same slots).
+    out.kind = LayoutDesc::Kind::random;
     const YamlMap box = g.map("box");
-    const Eigen::Vector3d lo = box.vec3("min"), hi = box.vec3("max");
+    out.box_min = box.vec3("min");
+    out.box_max = box.vec3("max");
     box.finish();
-    if ((hi.array() < lo.array()).any()) g.fail("box", "max must not be below min");
-    const double spacing = g.positive("spacing", 1.0);
-    std::mt19937_64 rng(static_cast<std::uint64_t>(g.non_negative("seed", 0.0)));
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (std::size_t k = 0; k < count; ++k) {
-      bool placed = false;
-      for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
-        const Eigen::Vector3d p = base + lo + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo);
-        placed = std::all_of(out.begin(), out.end(), [&](const Eigen::Vector3d& q) { return (p - q).norm() >= spacing; });
-        if (placed) out.push_back(p);
-      }
-      if (!placed) g.fail("box", "too small for " + std::to_string(count) + " drones " + ctrl::format_number(spacing) + " m apart");
-    }
+    if ((out.box_max.array() < out.box_min.array()).any()) g.fail("box", "max must not be below min");
+    out.spacing = g.positive("spacing", 1.0);
+    out.seed = static_cast<std::uint64_t>(g.non_negative("seed", 0.0));
   } else if (layout == "points") {
-    const YAML::Node pts = g.get("points");
-    for (const Eigen::Vector3d& p : read_points(g, "points")) out.push_back(base + p);
-    if (out.size() != count) g.fail_at(pts, g.field("points"), "gives " + std::to_string(out.size()) + " points for count " + std::to_string(count));
+    out.kind = LayoutDesc::Kind::points;
+    out.points = read_points(g, "points");
   } else {
     g.fail("layout", "unknown layout '" + layout + "' (expected grid, line, circle, helix, random or points)");
+  }
+  return out;
+}
+
+/// The slots of the layout at `g`, in order. Errors at the group's keys.
+std::vector<Eigen::Vector3d> read_slots(const YamlMap& g, std::size_t count) {
+  const LayoutDesc layout = read_layout(g);
+  std::string why;
+  std::vector<Eigen::Vector3d> out = layout_slots(layout, count, why);
+  if (!why.empty()) g.fail("box", why);
+  if (layout.kind == LayoutDesc::Kind::points && out.size() != count) {
+    g.fail_at(g.get("points"), g.field("points"), "gives " + std::to_string(out.size()) + " points for count " + std::to_string(count));
   }
   return out;
 }
@@ -427,7 +393,7 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
   const std::string name = g.string("name");
   const int count = g.positive_int("count");
   if (count > static_cast<int>(kMaxDrones)) g.fail("count", "at most 1e6 drones");
-  const std::vector<Eigen::Vector3d> slots = layout_slots(g, static_cast<std::size_t>(count));
+  const std::vector<Eigen::Vector3d> slots = read_slots(g, static_cast<std::size_t>(count));
   GroupDesc group;
   group.name = name;
   group.center = g.vec3("center", Eigen::Vector3d::Zero()) + Eigen::Vector3d(0, 0, g.number("altitude", 1.0));
@@ -479,10 +445,135 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
   g.finish();
 }
 
+/// `wind`: the world's wind changes (a gust, a calm), for every drone, so no drone key.
+EventDesc read_wind_event(const YamlMap& e, const Scene& s, double t, long tick) {
+  EventDesc ev;
+  ev.t = t;
+  ev.tick = tick;
+  ev.kind = EventDesc::Kind::wind;
+  const YamlMap wind = e.map("wind");
+  ev.wind.velocity = wind.vec3("velocity", s.world.wind.velocity);
+  ev.wind.turbulence = wind.non_negative("turbulence", s.world.wind.turbulence);
+  ev.wind.turbulence_tau = wind.positive("turbulence_tau", s.world.wind.turbulence_tau);
+  if (wind.has("front")) {
+    // A gust front sweeping through: {direction, speed, from}.
+    const YamlMap f = wind.map("front");
+    const Eigen::Vector3d dir = f.vec3("direction");
+    if (dir.norm() < 1e-9) f.fail("direction", "must not be zero");
+    ev.front_direction = dir.normalized();
+    ev.front_speed = f.positive("speed");
+    ev.front_from = f.number("from", 0.0);
+    f.finish();
+  }
+  wind.finish();
+  if (e.has("drone")) e.fail("drone", "a wind event is for the whole world");
+  return ev;
+}
+
+/// Where each group is in the script as it is read (formation changes come in time order):
+/// reading state, not part of the loaded Scene.
+struct FormationState {
+  std::vector<Eigen::Vector3d> slots;  ///< the members' slots after the last formation change read
+  double last_t = -1.0;                ///< s
+};
+
+/// `formation`: a group takes a new layout (engine/swarm.hpp's formation_change), bounded in
+/// group size and in the scene's total assignment work.
+void read_formation_event(const YamlMap& e, Scene& s, double t, long tick, std::map<std::string, FormationState>& state,
+                          double& work) {
+  const std::string gname = e.string("group");
+  const GroupDesc* group = nullptr;
+  for (const GroupDesc& gd : s.groups) {
+    if (gd.name == gname) group = &gd;
+  }
+  if (!group) e.fail("group", "no group named '" + gname + "'");
+  FormationState& at = state.try_emplace(gname, FormationState{group->slots, -1.0}).first->second;
+  if (t <= at.last_t) e.fail("t", "formation changes of a group must come in time order");
+  at.last_t = t;
+  const YamlMap f = e.map("formation");
+  const std::size_t n = group->members.size();
+  if (n > kMaxFormationDrones) {
+    e.fail("group", "formation changes are for groups of at most " + std::to_string(kMaxFormationDrones) +
+                        " drones (the slot assignment costs n^3); '" + gname + "' has " + std::to_string(n));
+  }
+  work += std::pow(static_cast<double>(n), 3.0);
+  if (work > kMaxFormationWork) {
+    e.fail("formation", "the scene's formation changes add up to more than four of 2000 drones (the slot assignment costs n^3 each)");
+  }
+  const std::vector<Eigen::Vector3d> next = read_slots(f, n);
+  const double transit = f.positive("transit");
+  f.finish();
+  for (EventDesc& ev : formation_change(group->members, at.slots, next, t, tick, transit)) s.events.push_back(std::move(ev));
+}
+
+/// `push`, `target`, `trajectory` or `fault`: for one drone, or for every drone of a group (a
+/// target moves the formation: each drone keeps its offset from the group's centre; a trajectory
+/// is flown about each slot).
+void read_drone_event(const YamlMap& e, Scene& s, double t, long tick) {
+  std::vector<int> who_all;
+  const GroupDesc* group = nullptr;
+  if (e.has("group")) {
+    if (e.has("drone")) e.fail("drone", "give either drone or group, not both");
+    const std::string gname = e.string("group");
+    for (const GroupDesc& gd : s.groups) {
+      if (gd.name == gname) group = &gd;
+    }
+    if (!group) e.fail("group", "no group named '" + gname + "'");
+    who_all = group->members;
+  } else {
+    const std::string who = e.string("drone");
+    const int index = s.drone_index(who);
+    if (index < 0) e.fail("drone", "no drone named '" + who + "'");
+    who_all = {index};
+  }
+  for (const int who : who_all) {
+    EventDesc ev;
+    ev.t = t;
+    ev.tick = tick;
+    ev.drone = who;
+    if (e.has("push")) {
+      const YamlMap p = e.map("push");
+      ev.kind = EventDesc::Kind::push;
+      ev.force = p.vec3("force");
+      ev.duration = p.positive("duration");
+      if (ev.duration * s.world.physics_hz > kMaxTicks) p.fail("duration", "longer than the limit of 1e12 physics ticks");
+      p.finish();
+      if (e.has("yaw")) e.fail("yaw", "yaw belongs to a target event");
+    } else if (e.has("trajectory")) {
+      ev.kind = EventDesc::Kind::trajectory;
+      ev.trajectory = std::make_shared<const TrajectoryDesc>(
+          read_trajectory(e.map("trajectory"), s.drones[static_cast<std::size_t>(ev.drone)].init.p_W, t));
+      if (e.has("yaw")) e.fail("yaw", "give the heading inside the trajectory");
+    } else if (e.has("fault")) {
+      ev.kind = EventDesc::Kind::fault;
+      const YamlMap f = e.map("fault");
+      const double rotor = f.number("rotor");
+      if (rotor != std::floor(rotor) || rotor < 1 || rotor > 4) f.fail("rotor", "expected 1, 2, 3 or 4 (w1..w4 in telemetry)");
+      ev.rotor = static_cast<int>(rotor) - 1;
+      ev.stuck_speed = f.has("stuck_at") ? f.non_negative("stuck_at") : -1.0;
+      ev.thrust_factor = f.number("thrust", f.has("stuck_at") ? 1.0 : 0.0);
+      if (ev.thrust_factor < 0.0 || ev.thrust_factor > 1.0) f.fail("thrust", "the share of thrust left, from 0 to 1");
+      f.finish();
+      if (e.has("yaw")) e.fail("yaw", "yaw belongs to a target event");
+    } else {
+      ev.kind = EventDesc::Kind::target;
+      ev.target = e.vec3("target");
+      if (group) ev.target += s.drones[static_cast<std::size_t>(who)].init.p_W - group->center;
+      if (e.has("yaw")) ev.yaw = e.number("yaw");
+  }
+  // Keys of scripted input do not belong here.
+  for (const char* k : {"shift"}) {
+    if (e.has(k)) e.fail(k, "does not belong to a push or target event");
+  }
+  s.events.push_back(ev);
+  }
+}
+
 void read_events(const YamlMap& top, const std::string& path, Scene& s) {
   const YAML::Node events = top.get("events");
   if (!events.IsSequence()) top.fail("events", "expected a list of events");
   double formation_work = 0.0;
+  std::map<std::string, FormationState> formations;
   for (std::size_t i = 0; i < events.size(); ++i) {
     const YamlMap e(events[i], path, "events[" + std::to_string(i) + "]");
     const double t = e.non_negative("t");
@@ -495,141 +586,10 @@ void read_events(const YamlMap& top, const std::string& path, Scene& s) {
     if (kinds != 1) {
       e.fail("t", "an event is exactly one of push, target, trajectory, fault, formation, wind, click, key, set or select");
     }
-    if (e.has("wind")) {
-      // The world's wind changes (a gust, a calm): for every drone, so no drone key.
-      EventDesc ev;
-      ev.t = t;
-      ev.tick = tick;
-      ev.kind = EventDesc::Kind::wind;
-      const YamlMap wind = e.map("wind");
-      ev.wind.velocity = wind.vec3("velocity", s.world.wind.velocity);
-      ev.wind.turbulence = wind.non_negative("turbulence", s.world.wind.turbulence);
-      ev.wind.turbulence_tau = wind.positive("turbulence_tau", s.world.wind.turbulence_tau);
-      if (wind.has("front")) {
-        // A gust front sweeping through: {direction, speed, from}.
-        const YamlMap f = wind.map("front");
-        const Eigen::Vector3d dir = f.vec3("direction");
-        if (dir.norm() < 1e-9) f.fail("direction", "must not be zero");
-        ev.front_direction = dir.normalized();
-        ev.front_speed = f.positive("speed");
-        ev.front_from = f.number("from", 0.0);
-        f.finish();
-      }
-      wind.finish();
-      if (e.has("drone")) e.fail("drone", "a wind event is for the whole world");
-      s.events.push_back(ev);
-      e.finish();
-      continue;
-    }
-    if (e.has("formation")) {
-      // A group takes a new layout: slots assigned by least total distance (the Hungarian
-      // algorithm), each drone on a minimum-jerk line to its slot, all arriving together.
-      const std::string gname = e.string("group");
-      GroupDesc* group = nullptr;
-      for (GroupDesc& gd : s.groups) {
-        if (gd.name == gname) group = &gd;
-      }
-      if (!group) e.fail("group", "no group named '" + gname + "'");
-      if (t <= group->last_formation_t) e.fail("t", "formation changes of a group must come in time order");
-      group->last_formation_t = t;
-      const YamlMap f = e.map("formation");
-      const std::size_t n = group->members.size();
-      if (n > kMaxFormationDrones) {
-        e.fail("group", "formation changes are for groups of at most " + std::to_string(kMaxFormationDrones) +
-                            " drones (the slot assignment costs n^3); '" + gname + "' has " + std::to_string(n));
-      }
-      formation_work += std::pow(static_cast<double>(n), 3.0);
-      if (formation_work > kMaxFormationWork) {
-        e.fail("formation", "the scene's formation changes add up to more than four of 2000 drones (the slot assignment costs n^3 each)");
-      }
-      const std::vector<Eigen::Vector3d> next = layout_slots(f, n);
-      const double transit = f.positive("transit");
-      f.finish();
-      Eigen::MatrixXd cost(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-      for (std::size_t k = 0; k < n; ++k) {
-        for (std::size_t j = 0; j < n; ++j) cost(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = (group->slots[k] - next[j]).norm();
-      }
-      const std::vector<int> slot = ctrl::min_cost_assignment(cost);
-      for (std::size_t k = 0; k < n; ++k) {
-        EventDesc ev;
-        ev.t = t;
-        ev.tick = tick;
-        ev.drone = group->members[k];
-        ev.kind = EventDesc::Kind::trajectory;
-        TrajectoryDesc tr;
-        const Eigen::Vector3d& to = next[static_cast<std::size_t>(slot[k])];
-        tr.shape = ctrl::make_line(group->slots[k], to, transit);
-        tr.start = t;
-        ev.trajectory = std::make_shared<const TrajectoryDesc>(tr);
-        s.events.push_back(ev);
-        group->slots[k] = to;
-      }
-      e.finish();
-      continue;
-    }
-    if (e.has("push") || e.has("target") || e.has("trajectory") || e.has("fault")) {
-      // For one drone, or for every drone of a group (a target moves the formation: each
-      // drone keeps its offset from the group's centre; a trajectory is flown about each slot).
-      std::vector<int> who_all;
-      const GroupDesc* group = nullptr;
-      if (e.has("group")) {
-        if (e.has("drone")) e.fail("drone", "give either drone or group, not both");
-        const std::string gname = e.string("group");
-        for (const GroupDesc& gd : s.groups) {
-          if (gd.name == gname) group = &gd;
-        }
-        if (!group) e.fail("group", "no group named '" + gname + "'");
-        who_all = group->members;
-      } else {
-        const std::string who = e.string("drone");
-        const int index = s.drone_index(who);
-        if (index < 0) e.fail("drone", "no drone named '" + who + "'");
-        who_all = {index};
-      }
-      for (const int who : who_all) {
-      EventDesc ev;
-      ev.t = t;
-      ev.tick = tick;
-      ev.drone = who;
-      if (e.has("push")) {
-        const YamlMap p = e.map("push");
-        ev.kind = EventDesc::Kind::push;
-        ev.force = p.vec3("force");
-        ev.duration = p.positive("duration");
-        if (ev.duration * s.world.physics_hz > kMaxTicks) p.fail("duration", "longer than the limit of 1e12 physics ticks");
-        p.finish();
-        if (e.has("yaw")) e.fail("yaw", "yaw belongs to a target event");
-      } else if (e.has("trajectory")) {
-        ev.kind = EventDesc::Kind::trajectory;
-        ev.trajectory = std::make_shared<const TrajectoryDesc>(
-            read_trajectory(e.map("trajectory"), s.drones[static_cast<std::size_t>(ev.drone)].init.p_W, t));
-        if (e.has("yaw")) e.fail("yaw", "give the heading inside the trajectory");
-      } else if (e.has("fault")) {
-        ev.kind = EventDesc::Kind::fault;
-        const YamlMap f = e.map("fault");
-        const double rotor = f.number("rotor");
-        if (rotor != std::floor(rotor) || rotor < 1 || rotor > 4) f.fail("rotor", "expected 1, 2, 3 or 4 (w1..w4 in telemetry)");
-        ev.rotor = static_cast<int>(rotor) - 1;
-        ev.stuck_speed = f.has("stuck_at") ? f.non_negative("stuck_at") : -1.0;
-        ev.thrust_factor = f.number("thrust", f.has("stuck_at") ? 1.0 : 0.0);
-        if (ev.thrust_factor < 0.0 || ev.thrust_factor > 1.0) f.fail("thrust", "the share of thrust left, from 0 to 1");
-        f.finish();
-        if (e.has("yaw")) e.fail("yaw", "yaw belongs to a target event");
-      } else {
-        ev.kind = EventDesc::Kind::target;
-        ev.target = e.vec3("target");
-        if (group) ev.target += s.drones[static_cast<std::size_t>(who)].init.p_W - group->center;
-        if (e.has("yaw")) ev.yaw = e.number("yaw");
-      }
-      // Keys of scripted input do not belong here.
-      for (const char* k : {"shift"}) {
-        if (e.has(k)) e.fail(k, "does not belong to a push or target event");
-      }
-      s.events.push_back(ev);
-      }
-    } else {
-      s.inputs.push_back(read_input_event(e, s, tick));
-    }
+    if (e.has("wind")) s.events.push_back(read_wind_event(e, s, t, tick));
+    else if (e.has("formation")) read_formation_event(e, s, t, tick, formations, formation_work);
+    else if (e.has("push") || e.has("target") || e.has("trajectory") || e.has("fault")) read_drone_event(e, s, t, tick);
+    else s.inputs.push_back(read_input_event(e, s, tick));
     e.finish();
   }
   std::stable_sort(s.events.begin(), s.events.end(), [](const EventDesc& a, const EventDesc& b) { return a.tick < b.tick; });

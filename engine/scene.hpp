@@ -91,8 +91,7 @@ struct GroupDesc {
   std::string name;
   std::vector<int> members;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< layout centre plus altitude, m
-  std::vector<Eigen::Vector3d> slots;                ///< members' slots after the last formation read, m
-  double last_formation_t = -1.0;                    ///< s (formation changes are read in time order)
+  std::vector<Eigen::Vector3d> slots;                ///< the layout's slots, in member order, m (as loaded)
 };
 
 struct CameraDesc {

@@ -14,7 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "controllers/metrics.hpp"
-#include "engine/swarm.hpp"
+#include "engine/separation.hpp"
 #include "engine/scene.hpp"
 #include "engine/world.hpp"
 

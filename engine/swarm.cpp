@@ -1,61 +1,113 @@
 #include "engine/swarm.hpp"
 
-#include <array>
+#include <algorithm>
 #include <cmath>
-#include <map>
+#include <memory>
+#include <random>
+
+#include "config/controller_config.hpp"
+#include "controllers/assignment.hpp"
+#include "engine/cell_grid.hpp"
 
 namespace dronesim {
 
-void SeparationTracker::consider(double t, std::size_t i, std::size_t j, double d) {
-  // Strictly smaller: the first time a minimum is reached is the one reported.
-  if (d < min_) {
-    min_ = d;
-    a_ = std::min(i, j);
-    b_ = std::max(i, j);
-    t_ = t;
-  }
-}
-
-void SeparationTracker::add(double t, const std::vector<Eigen::Vector3d>& p, const std::vector<bool>& active) {
-  const std::size_t n = p.size();
-  if (n <= kBruteForce) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!active[i]) continue;
-      for (std::size_t j = i + 1; j < n; ++j) {
-        if (active[j]) consider(t, i, j, (p[i] - p[j]).norm());
+std::vector<Eigen::Vector3d> layout_slots(const LayoutDesc& g, std::size_t count, std::string& why) {
+  std::vector<Eigen::Vector3d> out;
+  const auto n = static_cast<double>(count);
+  switch (g.kind) {
+    case LayoutDesc::Kind::grid:
+    case LayoutDesc::Kind::line: {
+      const auto cols = g.kind == LayoutDesc::Kind::line ? count : static_cast<std::size_t>(std::ceil(std::sqrt(n)));
+      const std::size_t rows = (count + cols - 1) / cols;
+      for (std::size_t k = 0; k < count; ++k) {
+        const double x = (static_cast<double>(k % cols) - 0.5 * static_cast<double>(cols - 1)) * g.spacing;
+        const double y = (static_cast<double>(k / cols) - 0.5 * static_cast<double>(rows - 1)) * g.spacing;
+        out.push_back(g.base + Eigen::Vector3d(x, y, 0.0));
       }
+      break;
     }
-    return;
-  }
-  // Cells of kNearby: every pair within kNearby lies in neighbouring cells. An ordered map keeps
-  // the visiting order, and so the reported pair of equal distances, independent of hashing.
-  using Key = std::array<long long, 3>;
-  std::map<Key, std::vector<std::size_t>> grid;
-  const auto key = [](const Eigen::Vector3d& q) {
-    return Key{static_cast<long long>(std::floor(q.x() / kNearby)), static_cast<long long>(std::floor(q.y() / kNearby)),
-               static_cast<long long>(std::floor(q.z() / kNearby))};
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    if (active[i] && p[i].allFinite()) grid[key(p[i])].push_back(i);
-  }
-  for (const auto& [k, members] : grid) {
-    for (long long dx = -1; dx <= 1; ++dx) {
-      for (long long dy = -1; dy <= 1; ++dy) {
-        for (long long dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
-          if (it == grid.end()) continue;
-          for (std::size_t i : members) {
-            for (std::size_t j : it->second) {
-              if (i < j) {
-                const double d = (p[i] - p[j]).norm();
-                if (d <= kNearby) consider(t, i, j, d);
-              }
-            }
-          }
+    case LayoutDesc::Kind::circle:
+    case LayoutDesc::Kind::helix: {
+      const double radius = g.radius.value_or(std::max(g.spacing, g.spacing * n / (2.0 * M_PI)));
+      const double per_turn = g.per_turn.value_or(n);
+      for (std::size_t k = 0; k < count; ++k) {
+        const double th = 2.0 * M_PI * static_cast<double>(k) / per_turn;
+        out.push_back(g.base + Eigen::Vector3d(radius * std::cos(th), radius * std::sin(th), g.rise * static_cast<double>(k)));
+      }
+      break;
+    }
+    case LayoutDesc::Kind::random: {
+      std::mt19937_64 rng(g.seed);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      for (std::size_t k = 0; k < count; ++k) {
+        bool placed = false;
+        for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
+          const Eigen::Vector3d p = g.base + g.box_min + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(g.box_max - g.box_min);
+          placed = std::all_of(out.begin(), out.end(), [&](const Eigen::Vector3d& q) { return (p - q).norm() >= g.spacing; });
+          if (placed) out.push_back(p);
+        }
+        if (!placed) {
+          why = "too small for " + std::to_string(count) + " drones " + ctrl::format_number(g.spacing) + " m apart";
+          return {};
         }
       }
+      break;
     }
+    case LayoutDesc::Kind::points:
+      for (const Eigen::Vector3d& p : g.points) out.push_back(g.base + p);
+      break;
   }
+  return out;
+}
+
+std::optional<std::pair<std::size_t, std::size_t>> first_overlap(const std::vector<DroneDesc>& drones) {
+  double cell = 1e-3;
+  for (const DroneDesc& d : drones) cell = std::max(cell, 2.0 * d.model->collision_half_extents.maxCoeff());
+  CellGrid grid(cell);
+  for (std::size_t i = 0; i < drones.size(); ++i) {
+    const DroneDesc& a = drones[i];
+    const CellGrid::Key k = grid.key(a.init.p_W);
+    std::optional<std::size_t> hit;
+    grid.for_each_neighbour_cell(k, [&](const std::vector<std::size_t>& near) {
+      for (std::size_t j : near) {
+        if (hit) return;
+        const DroneDesc& b = drones[j];
+        const Eigen::Vector3d gap =
+            (a.init.p_W - b.init.p_W).cwiseAbs() - (a.model->collision_half_extents + b.model->collision_half_extents);
+        if ((gap.array() < 0.0).all()) hit = j;
+      }
+    });
+    if (hit) return std::make_pair(i, *hit);
+    grid.insert(k, i);
+  }
+  return std::nullopt;
+}
+
+std::vector<EventDesc> formation_change(const std::vector<int>& members, std::vector<Eigen::Vector3d>& slots,
+                                        const std::vector<Eigen::Vector3d>& next, double t, long tick, double transit) {
+  const std::size_t n = members.size();
+  Eigen::MatrixXd cost(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t j = 0; j < n; ++j) cost(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j)) = (slots[k] - next[j]).norm();
+  }
+  const std::vector<int> slot = ctrl::min_cost_assignment(cost);
+  std::vector<EventDesc> out;
+  out.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    EventDesc ev;
+    ev.t = t;
+    ev.tick = tick;
+    ev.drone = members[k];
+    ev.kind = EventDesc::Kind::trajectory;
+    TrajectoryDesc tr;
+    const Eigen::Vector3d& to = next[static_cast<std::size_t>(slot[k])];
+    tr.shape = ctrl::make_line(slots[k], to, transit);
+    tr.start = t;
+    ev.trajectory = std::make_shared<const TrajectoryDesc>(tr);
+    out.push_back(std::move(ev));
+    slots[k] = to;
+  }
+  return out;
 }
 
 }  // namespace dronesim

@@ -27,6 +27,7 @@ dronesim_test(test_ziegler_nichols SOURCES test_ziegler_nichols.cpp LIBS dronesi
 dronesim_test(test_session SOURCES test_session.cpp LIBS dronesim_engine)
 dronesim_test(test_accuracy SOURCES test_accuracy.cpp LIBS dronesim_engine)
 dronesim_test(test_downwash SOURCES test_downwash.cpp LIBS dronesim_engine)
+dronesim_test(test_separation SOURCES test_separation.cpp LIBS dronesim_engine)
 dronesim_test(test_swarm SOURCES test_swarm.cpp LIBS dronesim_engine)
 dronesim_test(test_flight_quality SOURCES test_flight_quality.cpp LIBS dronesim_interaction)
 dronesim_test(test_camera SOURCES test_camera.cpp LIBS dronesim_render)
