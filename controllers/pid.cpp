@@ -5,27 +5,27 @@
 
 namespace dronesim::ctrl {
 
+double Pid::filtered_derivative(double raw, double dt) {
+  // The first derivative there is seeds the low-pass (no lag from a zero start); each later one
+  // moves it by d_k = d_{k-1} + dt / (tau_d + dt) (raw - d_{k-1}), the backward-Euler step of
+  // tau_d d' = raw - d.
+  const double d = tau_d_ > 0.0 && has_d_ ? d_filtered_ + dt / (tau_d_ + dt) * (raw - d_filtered_) : raw;
+  d_filtered_ = d;
+  has_d_ = true;
+  return d;
+}
+
 double Pid::update_with_rates(double r, double y, double r_dot, double y_dot, double dt,
                               bool external_saturation) {
-  double d = r_dot - y_dot;
-  if (tau_d_ > 0.0 && has_prev_) {
-    const double alpha = dt / (tau_d_ + dt);
-    d = d_filtered_ + alpha * (d - d_filtered_);
-  }
-  d_filtered_ = d;
+  const double d = filtered_derivative(r_dot - y_dot, dt);
   prev_y_ = y;
   has_prev_ = true;
   return finish(r - y, d, dt, external_saturation);
 }
 
 double Pid::update(double r, double y, double dt, bool external_saturation) {
-  double d = 0.0;
-  if (has_prev_) {
-    const double raw = -(y - prev_y_) / dt;
-    const double alpha = tau_d_ > 0.0 ? dt / (tau_d_ + dt) : 1.0;
-    d = d_filtered_ + alpha * (raw - d_filtered_);
-  }
-  d_filtered_ = d;
+  // The first sample has no difference to take: no D term yet.
+  const double d = has_prev_ ? filtered_derivative(-(y - prev_y_) / dt, dt) : 0.0;
   prev_y_ = y;
   has_prev_ = true;
   return finish(r - y, d, dt, external_saturation);
@@ -53,6 +53,7 @@ void Pid::reset() {
   d_filtered_ = 0.0;
   prev_y_ = 0.0;
   has_prev_ = false;
+  has_d_ = false;
   p_term_ = d_term_ = 0.0;
   output_saturated_ = false;
 }

@@ -5,7 +5,8 @@
 //   u = clamp(Kp*e + I + Kd*d, u_min, u_max)
 //   I_{k+1} = clamp(I_k + Ki*e*dt, -i_limit, i_limit)    (skipped while saturated, see below)
 //   d = r_dot - y_dot        (rates given: derivative on measurement, no kick on a step in r)
-//   d = -(y_k - y_{k-1})/dt  (rates not given), low-passed with time constant tau_d if > 0
+//   d = -(y_k - y_{k-1})/dt  (rates not given; none on the first sample)
+//   either low-passed with time constant tau_d if > 0, the first derivative seeding the filter
 //
 // The integral state holds Ki*integral(e), so changing Ki while running moves no output
 // (bumpless gain change). Conditional integration: while the output clamp or the caller
@@ -67,6 +68,8 @@ class Pid {
 
  private:
   double finish(double e, double d, double dt, bool external_saturation);
+  /// The D term's signal: the raw derivative low-passed with tau_d (one filter for both updates).
+  double filtered_derivative(double raw, double dt);
 
   // gains and limits
   PidGains gains_;          ///< Kp, Ki, Kd
@@ -77,7 +80,8 @@ class Pid {
   double integral_ = 0.0;     ///< Ki * integral of e, output units
   double d_filtered_ = 0.0;   ///< low-passed derivative signal
   double prev_y_ = 0.0;       ///< last measurement, for the finite-difference derivative
-  bool has_prev_ = false;     ///< prev_y_ and d_filtered_ valid
+  bool has_prev_ = false;     ///< prev_y_ valid
+  bool has_d_ = false;        ///< d_filtered_ valid (a derivative has been seen)
   // last outputs, for inspection and telemetry
   double p_term_ = 0.0;
   double d_term_ = 0.0;

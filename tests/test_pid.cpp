@@ -58,13 +58,39 @@ TEST(Pid, DerivativeLowPassSmoothsNoise) {
   Pid raw({0.0, 0.0, 1.0}, PidLimits{});
   Pid filtered({0.0, 0.0, 1.0}, PidLimits{}, 0.05);
   double max_raw = 0.0, max_filtered = 0.0;
-  for (int i = 0; i < 200; ++i) {
+  for (int i = 0; i < 600; ++i) {
     const double y = (i % 2 ? 1e-3 : -1e-3);  // measurement noise only
-    max_raw = std::max(max_raw, std::abs(raw.update(0.0, y, 0.001)));
-    max_filtered = std::max(max_filtered, std::abs(filtered.update(0.0, y, 0.001)));
+    const double u_raw = raw.update(0.0, y, 0.001), u_filtered = filtered.update(0.0, y, 0.001);
+    // (the first difference seeds the filter and passes whole: judged after six time constants)
+    if (i < 300) continue;
+    max_raw = std::max(max_raw, std::abs(u_raw));
+    max_filtered = std::max(max_filtered, std::abs(u_filtered));
   }
   EXPECT_NEAR(max_raw, 2.0, 1e-9);
   EXPECT_LT(max_filtered, 0.1 * max_raw);
+}
+
+TEST(Pid, TheFirstDerivativeSeedsTheFilterInBothUpdates) {
+  // One low-pass for both updates: the first derivative there is passes whole (no lag from a
+  // zero start), the next moves it by dt / (tau_d + dt) of the difference.
+  const double tau = 0.05, dt = 0.01, a = dt / (tau + dt);
+  Pid rates({0.0, 0.0, 1.0}, PidLimits{}, tau), diffs({0.0, 0.0, 1.0}, PidLimits{}, tau);
+  rates.update_with_rates(0.0, 0.0, 0.0, 2.0, dt);
+  EXPECT_DOUBLE_EQ(rates.d_term(), -2.0);
+  rates.update_with_rates(0.0, 0.0, 0.0, 1.0, dt);
+  EXPECT_NEAR(rates.d_term(), -2.0 + a * (-1.0 + 2.0), 1e-12);
+  // From measurements: none on the first sample, the first difference whole, then filtered.
+  diffs.update(0.0, 0.0, dt);
+  EXPECT_EQ(diffs.d_term(), 0.0);
+  diffs.update(0.0, 0.02, dt);  // y rising at 2 per second
+  EXPECT_NEAR(diffs.d_term(), -2.0, 1e-12);
+  diffs.update(0.0, 0.03, dt);  // then at 1
+  EXPECT_NEAR(diffs.d_term(), -2.0 + a * (-1.0 + 2.0), 1e-12);
+  // After a reset the filter is seeded again
+  diffs.reset();
+  diffs.update(0.0, 0.0, dt);
+  diffs.update(0.0, -0.01, dt);
+  EXPECT_NEAR(diffs.d_term(), 1.0, 1e-12);
 }
 
 TEST(Pid, IntegralAccumulatesAndRemovesSteadyError) {
