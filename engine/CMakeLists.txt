@@ -9,6 +9,7 @@ add_library(dronesim_engine
   separation.cpp
   swarm.cpp
   tunable.cpp
+  input.cpp
   snapshot.cpp
   runner.cpp
   analyze.cpp

@@ -47,7 +47,16 @@ struct InputEvent {
   std::optional<CameraPose> camera;                 ///< click: the camera used (recordings)
 };
 
-/// The key names that input events may use.
+/// A key that input events may use: its name in events and recordings, how the window's help
+/// writes it, and what it does. The one table of keys: scene checks, the window's key map, the
+/// interaction's dispatch (gui/interaction.cpp) and the help overlay all read it.
+struct KeyInfo {
+  const char* name;   ///< "space", "period", "r", ...
+  const char* label;  ///< "Space", ". (period)", "R", ...
+  const char* does;
+};
+const std::vector<KeyInfo>& key_table();
+/// The names of key_table(), in its order.
 const std::vector<std::string>& known_keys();
 
 }  // namespace dronesim

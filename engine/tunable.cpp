@@ -48,10 +48,6 @@ FieldValue numbers(const Eigen::VectorXd& v) { return {std::vector<double>(v.dat
 
 }  // namespace
 
-const std::vector<std::string>& known_keys() {
-  static const std::vector<std::string> keys = {"space", "period", "r", "f", "g", "a", "tab", "p", "v", "c", "f1"};
-  return keys;
-}
 
 const std::vector<FieldSpec>& field_specs() {
   static const std::vector<FieldSpec> specs = {

@@ -519,26 +519,16 @@ void Panel::poles_section(std::size_t f) {
 
 namespace {
 
-/// Every mouse action and key of the window: the panel's "Mouse and keys" and the F1 overlay.
-const char* const kKeyHelp[][2] = {{"left click", "target for the selection (or select the drone under it)"},
-                                   {"shift + left click", "append a waypoint"},
-                                   {"right drag", "orbit"},
-                                   {"middle drag, ctrl + right drag", "pan"},
-                                   {"wheel", "zoom towards the cursor"},
-                                   {"double click on a drone", "centre the view on it (C: on the selection)"},
-                                   {"ctrl + left drag on a drone", "pull it with a spring to the cursor"},
-                                   {"F", "follow the selection"},
-                                   {"V", "reset the view to the scene's camera"},
-                                   {"G", "click picks the ground / the target plane"},
-                                   {"Space", "pause / resume"},
-                                   {". (period)", "single step while paused"},
-                                   {"R", "reset"},
-                                   {"P", "push the selection"},
-                                   {"A", "select all"},
-                                   {"Tab", "select the next drone"},
-                                   {"F12", "screenshot (PNG in --out DIR, else here)"},
-                                   {"F1 / H", "this help"},
-                                   {"Esc", "quit"}};
+/// The mouse actions of the window, and its keys that are not input events; with key_table()
+/// (engine/input.hpp) they are the panel's "Mouse and keys" and the F1 overlay.
+const char* const kMouseHelp[][2] = {{"left click", "target for the selection (or select the drone under it)"},
+                                     {"shift + left click", "append a waypoint"},
+                                     {"right drag", "orbit"},
+                                     {"middle drag, ctrl + right drag", "pan"},
+                                     {"wheel", "zoom towards the cursor"},
+                                     {"double click on a drone", "centre the view on it"},
+                                     {"ctrl + left drag on a drone", "pull it with a spring to the cursor"}};
+const char* const kWindowKeyHelp[][2] = {{"F12", "screenshot (PNG in --out DIR, else here)"}, {"Esc", "quit"}};
 
 }  // namespace
 
@@ -563,13 +553,16 @@ void Panel::view_overlay(int view_width) {
 
 void Panel::keys_section() {
   if (!ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) return;
-  for (const auto& r : kKeyHelp) {
+  const auto row = [](const char* what, const char* does) {
     ImGui::TableNextRow();
     ImGui::TableSetColumnIndex(0);
-    ImGui::TextUnformatted(r[0]);
+    ImGui::TextUnformatted(what);
     ImGui::TableSetColumnIndex(1);
-    ImGui::TextUnformatted(r[1]);
-  }
+    ImGui::TextUnformatted(does);
+  };
+  for (const auto& r : kMouseHelp) row(r[0], r[1]);
+  for (const KeyInfo& k : key_table()) row(k.label, k.does);
+  for (const auto& r : kWindowKeyHelp) row(r[0], r[1]);
   ImGui::EndTable();
 }
 

@@ -109,31 +109,38 @@ void on_scroll(GLFWwindow* w, double, double dy) {
   s.input->handle(e);
 }
 
+/// The GLFW key of an input event's key name (engine/input.hpp's key_table): letters are their
+/// capitals' codes in GLFW, as are the space and the period.
+int glfw_key(const std::string& name) {
+  if (name.size() == 1 && name[0] >= 'a' && name[0] <= 'z') return GLFW_KEY_A + (name[0] - 'a');
+  if (name == "space") return GLFW_KEY_SPACE;
+  if (name == "period") return GLFW_KEY_PERIOD;
+  if (name == "tab") return GLFW_KEY_TAB;
+  if (name == "f1") return GLFW_KEY_F1;
+  return GLFW_KEY_UNKNOWN;
+}
+
 void on_key(GLFWwindow* w, int key, int, int action, int) {
   if (action != GLFW_PRESS || ImGui::GetIO().WantCaptureKeyboard) return;
   WindowInput& s = state(w);
-  const char* name = nullptr;
-  switch (key) {
-    case GLFW_KEY_SPACE: name = "space"; break;
-    case GLFW_KEY_PERIOD: name = "period"; break;
-    case GLFW_KEY_R: name = "r"; break;
-    case GLFW_KEY_F: name = "f"; break;
-    case GLFW_KEY_G: name = "g"; break;
-    case GLFW_KEY_A: name = "a"; break;
-    case GLFW_KEY_TAB: name = "tab"; break;
-    case GLFW_KEY_P: name = "p"; break;
-    case GLFW_KEY_V: name = "v"; break;
-    case GLFW_KEY_C: name = "c"; break;
-    case GLFW_KEY_F12: s.screenshot = true; return;
-    case GLFW_KEY_F1:
-    case GLFW_KEY_H: name = "f1"; break;
-    case GLFW_KEY_ESCAPE: s.loop->quit = true; return;
-    default: return;
+  // The window's own keys, not input events.
+  if (key == GLFW_KEY_ESCAPE) {
+    s.loop->quit = true;
+    return;
   }
-  InputEvent e;
-  e.kind = InputEvent::Kind::key;
-  e.key = name;
-  s.input->handle(e);
+  if (key == GLFW_KEY_F12) {
+    s.screenshot = true;
+    return;
+  }
+  if (key == GLFW_KEY_H) key = GLFW_KEY_F1;  // H: the help too (F1 is taken on some desktops)
+  for (const KeyInfo& k : key_table()) {
+    if (glfw_key(k.name) != key) continue;
+    InputEvent e;
+    e.kind = InputEvent::Kind::key;
+    e.key = k.name;
+    s.input->handle(e);
+    return;
+  }
 }
 
 Image read_window(int width, int height) {

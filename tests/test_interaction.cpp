@@ -389,3 +389,23 @@ events:
   // THEN the note says the script replaced the person's target
   EXPECT_NE(in.note().find("script replaced the target you set for d0"), std::string::npos) << in.note();
 }
+
+TEST(Keys, EveryKeyOfTheTableIsHandledAndNoOtherIs) {
+  // engine/input.hpp's key_table is the one list: scenes are checked against it, the window maps
+  // it, the help shows it; the interaction handles each of its keys and refuses any other.
+  const Scene s = scene_with("");
+  Flight f = start(s);
+  for (const KeyInfo& k : key_table()) {
+    InputEvent e;
+    e.kind = InputEvent::Kind::key;
+    e.key = k.name;
+    EXPECT_EQ(f.input->handle(e), "") << k.name;
+    EXPECT_NE(std::string(k.label), "");
+    EXPECT_NE(std::string(k.does), "");
+  }
+  EXPECT_EQ(known_keys().size(), key_table().size());
+  InputEvent other;
+  other.kind = InputEvent::Kind::key;
+  other.key = "q";
+  EXPECT_NE(f.input->handle(other).find("unknown key"), std::string::npos);
+}
