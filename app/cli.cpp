@@ -98,12 +98,12 @@ Invocation parse(int argc, const char* const* argv) {
   run->add_option("--max-memory", max_memory, "refuse runs needing more bytes of memory (default 4 GiB)");
   run->add_option("--max-output", max_output, "refuse runs writing more bytes of telemetry (default 10 GiB)");
 
-  GuiArgs& g = inv.gui;
-  std::string gui_size = "1280x800";
+  GuiOptions& g = inv.gui.window;
+  std::string gui_size = std::to_string(g.width) + "x" + std::to_string(g.height);
   std::optional<std::string> gui_seed;
   CLI::App* gui = app.add_subcommand("gui", "open the interactive window (default scene: scenes/click_demo.yaml)");
-  gui->add_option("scene", g.scene, "scene file (YAML)");
-  gui->add_option("--size", gui_size, "window size WxH (default 1280x800)");
+  gui->add_option("scene", inv.gui.scene, "scene file (YAML)");
+  gui->add_option("--size", gui_size, "window size WxH (default " + gui_size + ")");
   gui->add_option("--max-frames", g.max_frames, "draw this many frames, then exit 0");
   gui->add_option("--screenshot", g.screenshot, "save the window as PNG after the last frame (with --max-frames)");
   gui->add_option("--record", g.record, "write the input events with their ticks (for run --replay)");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/runner.hpp"
+#include "gui/window.hpp"
 
 namespace dronesim::cli {
 
@@ -27,13 +28,8 @@ struct RunArgs {
 };
 
 struct GuiArgs {
-  std::string scene;  ///< "" = scenes/click_demo.yaml
-  int width = 1280, height = 800;
-  long max_frames = -1;
-  std::string screenshot, record, out_dir;
-  std::optional<std::uint64_t> seed;
-  double speed = 1.0;
-  double render_scale = 0.0;  ///< 3D view resolution / window's (0: automatic on software GL)
+  std::string scene;   ///< "" = scenes/click_demo.yaml
+  GuiOptions window;   ///< the window's options as run_window takes them (its defaults are the CLI's)
 };
 
 struct AnalyzeArgs {

@@ -170,16 +170,7 @@ int main(int argc, char** argv) {
         std::fputs(inv.help.c_str(), stdout);
         return 0;
       case Command::gui: {
-        dronesim::GuiOptions o;
-        o.width = inv.gui.width;
-        o.height = inv.gui.height;
-        o.max_frames = inv.gui.max_frames;
-        o.screenshot = inv.gui.screenshot;
-        o.record = inv.gui.record;
-        o.out_dir = inv.gui.out_dir;
-        o.seed = inv.gui.seed;
-        o.speed = inv.gui.speed;
-        o.render_scale = inv.gui.render_scale;
+        dronesim::GuiOptions o = inv.gui.window;
         const std::string file = inv.gui.scene.empty() ? std::string(DRONESIM_SOURCE_ROOT) + "/scenes/click_demo.yaml" : inv.gui.scene;
         const dronesim::Scene scene = dronesim::load_scene(file);
         dronesim::check_budget(scene, dronesim::estimate_cost(scene, 0.0, false), dronesim::RunBudget{});
