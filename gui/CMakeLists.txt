@@ -1,6 +1,6 @@
 # The interaction layer (input events -> session commands): no ImGui, no GLFW, so that headless
 # runs and tests use the same path as the window.
-add_library(dronesim_interaction interaction.cpp)
+add_library(dronesim_interaction interaction.cpp pacing.cpp)
 target_link_libraries(dronesim_interaction PUBLIC dronesim_render)
 
 # The window and the panel: Dear ImGui (Debian's libimgui-dev) with its GLFW and OpenGL3

@@ -89,7 +89,7 @@ void Interaction::user_camera() {
   const Camera c = camera();
   const Eigen::Vector3d d = c.eye() - c.target();
   look_at_ = c.target();
-  distance_ = std::max(0.2, d.norm());
+  distance_ = std::max(kMinDistance, d.norm());
   yaw_ = std::atan2(d.y(), d.x());
   pitch_ = std::asin(std::clamp(d.z() / distance_, -1.0, 1.0));
   user_camera_ = true;

@@ -20,6 +20,7 @@
 #include "gui/display_lost.hpp"
 #include "gui/interaction.hpp"
 #include "gui/overlay.hpp"
+#include "gui/pacing.hpp"
 #include "gui/panel.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
@@ -44,6 +45,9 @@ struct WindowInput {
 
 WindowInput& state(GLFWwindow* w) { return *static_cast<WindowInput*>(glfwGetWindowUserPointer(w)); }
 
+/// A press and release this close (window pixels) are a click, not a drag: a hand's jitter
+/// while clicking stays under it, a deliberate drag does not.
+constexpr double kClickPixels = 4.0;
 /// Two clicks this close in time (s) and place (pixels) are a double click.
 constexpr double kDoubleClickSeconds = 0.35, kDoubleClickPixels = 6.0;
 
@@ -75,7 +79,7 @@ void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
   // A click is a press and release in the 3D view that barely moved.
   if (!s.left_down) return;
   s.left_down = false;
-  if (std::hypot(x - s.press_x, y - s.press_y) > 4.0) return;
+  if (std::hypot(x - s.press_x, y - s.press_y) > kClickPixels) return;
   InputEvent e;
   e.kind = InputEvent::Kind::click;
   e.pixel = pixel;
@@ -271,8 +275,8 @@ int run_window(const Scene& scene, const GuiOptions& options) {
   const auto scaled = [&](int pixels) { return std::max(1, static_cast<int>(std::lround(pixels * loop.render_scale))); };
   Trails trails;
 
-  const double hz = scene.world.physics_hz;
-  double last = now(), ticks_due = 0.0, fps_since = last, sim_since = session.world().time();
+  double last = now(), fps_since = last, sim_since = session.world().time();
+  Pacing pacing;
   long frames = 0, fps_frames = 0;
   int screenshots = 0;
   std::vector<double> frame_times;
@@ -315,28 +319,13 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     prev_x = x;
     prev_y = y;
 
-    // Advance the simulation: whole ticks, never faster than the loop asks.
+    // Advance the simulation: whole ticks, never faster than the loop asks (gui/pacing.hpp).
     const double t = now();
-    const double wall_dt = std::min(0.1, t - last);
+    const double wall_dt = t - last;
     last = t;
-    const double budget_end = t + (loop.as_fast_as_possible ? 0.014 : 0.05);
-    if (session.paused()) {
-      session.step();  // applies what was asked (resume, a single step) and nothing else
-      ticks_due = 0.0;
-    } else if (loop.as_fast_as_possible) {
-      while (now() < budget_end && session.step()) {}
-      ticks_due = 0.0;
-    } else {
-      ticks_due += wall_dt * loop.speed * hz;
-      while (ticks_due >= 1.0 && session.step()) {
-        ticks_due -= 1.0;
-        if ((session.ticks() & 63) == 0 && now() > budget_end) {
-          ticks_due = 0.0;  // cannot keep up: run slower than asked rather than freeze
-          break;
-        }
-      }
-      if (session.paused()) ticks_due = 0.0;
-    }
+    pacing.speed = loop.speed;
+    pacing.as_fast_as_possible = loop.as_fast_as_possible;
+    pacing.advance(session, wall_dt, now);
 
     // Draw: the 3D view into the renderer's framebuffer, copied to the window; the panel over it.
     Snapshot snap = take_snapshot(session.world());

@@ -8,6 +8,7 @@
 #include "engine/runner.hpp"
 #include "engine/tunable.hpp"
 #include "gui/interaction.hpp"
+#include "gui/pacing.hpp"
 #include "support.hpp"
 
 using namespace dronesim;
@@ -408,4 +409,45 @@ TEST(Keys, EveryKeyOfTheTableIsHandledAndNoOtherIs) {
   other.kind = InputEvent::Kind::key;
   other.key = "q";
   EXPECT_NE(f.input->handle(other).find("unknown key"), std::string::npos);
+}
+
+TEST(Pacing, RealTimeSpeedCapAndBudget) {
+  const Scene s = scene_with("");  // 1 kHz
+  Session session(s, SessionOptions{});
+  double now = 0.0;
+  const auto frozen = [&] { return now; };  // ticks that cost nothing
+  Pacing p;
+  // 20 ms of wall time at real time: 20 ticks; at half speed 10; the fraction carries over
+  EXPECT_EQ(p.advance(session, 0.020, frozen), 20);
+  p.speed = 0.5;
+  EXPECT_EQ(p.advance(session, 0.020, frozen), 10);
+  EXPECT_EQ(p.advance(session, 0.0015, frozen), 0);  // 0.75 of a tick owed ...
+  EXPECT_EQ(p.advance(session, 0.0015, frozen), 1);  // ... then 1.5: one tick, half carried
+  EXPECT_NEAR(p.ticks_due, 0.5, 1e-9);
+  // A stalled frame (3 s) counts as kMaxFrameSeconds: no burst of ticks
+  p.speed = 1.0;
+  p.ticks_due = 0.0;
+  EXPECT_EQ(p.advance(session, 3.0, frozen), std::lround(Pacing::kMaxFrameSeconds * 1000.0));
+  // Ticks that take 1 ms of wall time each against a 50 ms budget: the frame stops at the first
+  // clock look (every kClockEvery ticks) past the budget, and owes nothing after
+  const auto slow = [&] { return 1e-3 * static_cast<double>(session.ticks()); };
+  const long taken = p.advance(session, Pacing::kMaxFrameSeconds, slow);
+  EXPECT_LT(taken, std::lround(Pacing::kMaxFrameSeconds * 1000.0));
+  EXPECT_EQ(session.ticks() % Pacing::kClockEvery, 0);
+  EXPECT_EQ(p.ticks_due, 0.0);
+  // As fast as possible: ticks until the budget (kFastBudget) is spent, whatever the wall time
+  p.as_fast_as_possible = true;
+  const auto ms_per_look = [&] { return now += 1e-3; };
+  const double start = now;
+  const long fast = p.advance(session, 0.0, ms_per_look);
+  EXPECT_NEAR(now - start, Pacing::kFastBudget, 2e-3);
+  EXPECT_GT(fast, 5);
+  // Paused: the world does not move, and nothing is owed
+  session.submit(cmd::Pause{true});
+  p.as_fast_as_possible = false;
+  p.advance(session, 0.05, frozen);  // the pause lands
+  const long paused_at = session.world().tick();
+  EXPECT_EQ(p.advance(session, 0.05, frozen), 0);
+  EXPECT_EQ(session.world().tick(), paused_at);
+  EXPECT_EQ(p.ticks_due, 0.0);
 }
