@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "controllers/flatness.hpp"
+
 
 namespace dronesim::ctrl {
 
@@ -64,14 +66,13 @@ Wrench LqrController::update(const State& x, const Setpoint& sp) {
   const Eigen::Vector3d error = sp.p_W - x.p_W;
   if (error.norm() > kMaxPositionError) p_ref = x.p_W + error * (kMaxPositionError / error.norm());
   Vector12 e = hover_error_state(x, p_ref, sp.v_W, sp.yaw);
-  // Feed-forward of a trajectory, in the hover linearisation (yaw frame): an acceleration a
-  // needs the tilt (roll, pitch) = (-a_y, a_x) / g and thrust m a_z; its jerk the rates
-  // (-j_y, j_x) / g. The error is taken from that reference state and its input added.
+  // Feed-forward of a trajectory, in the hover linearisation (yaw frame; controllers/flatness.hpp):
+  // the error is taken from the reference state of its acceleration and jerk, and the thrust
+  // m a_z added.
   const Eigen::Matrix3d R_psi = Eigen::AngleAxisd(sp.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d a = R_psi.transpose() * sp.a_W, jerk = R_psi.transpose() * sp.j_W;
-  const double g = vehicle_.gravity;
-  e.segment<3>(6) -= Eigen::Vector3d(-a.y() / g, a.x() / g, 0.0);
-  e.segment<3>(9) -= Eigen::Vector3d(-jerk.y() / g, jerk.x() / g, sp.yaw_rate);
+  e.segment<3>(6) -= hover_tilt(a, vehicle_.gravity);
+  e.segment<3>(9) -= hover_rates(jerk, sp.yaw_rate, vehicle_.gravity);
   Eigen::Vector4d u = -design_.K.leftCols(12) * e;
   u[0] += vehicle_.mass * a.z();
   if (design_.motor_states) u -= design_.K.rightCols(4) * wrench_;

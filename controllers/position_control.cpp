@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "controllers/flatness.hpp"
+
 namespace dronesim::ctrl {
 
 PositionController::PositionController(const VehicleParams& vehicle, const PositionGains& gains)
@@ -67,13 +69,9 @@ AttitudeTarget PositionController::update(const State& x, const Setpoint& sp, do
   out.vertical_limited = limit.vertical_limited;
   horizontal_limited_ = limit.horizontal_limited;
   out.R_d = attitude_from_force(out.f_W, sp.yaw, gains_.tilt_limit, min_vertical);
-  // Body rates that the jerk asks for (differential flatness, Mellinger and Kumar 2011): the
-  // thrust axis b3 turns at h = (m / f)(j - (b3 . j) b3), so w_x = -h . b2, w_y = h . b1.
-  const Eigen::Vector3d b1 = out.R_d.col(0), b2 = out.R_d.col(1), b3 = out.R_d.col(2);
-  const double f = out.f_W.dot(b3);
-  Eigen::Vector3d h = Eigen::Vector3d::Zero();
-  if (f > 1e-3 * vehicle_.mass * vehicle_.gravity) h = vehicle_.mass / f * (sp.j_W - b3.dot(sp.j_W) * b3);
-  out.w_d = Eigen::Vector3d(-h.dot(b2), h.dot(b1), sp.yaw_rate * b3.z());
+  // Body rates that the jerk asks for (differential flatness: controllers/flatness.hpp).
+  out.w_d = flat_body_rates(out.R_d, out.f_W.dot(out.R_d.col(2)), vehicle_.mass, sp.j_W, sp.yaw_rate,
+                            1e-3 * vehicle_.mass * vehicle_.gravity);
   return out;
 }
 
