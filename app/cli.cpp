@@ -134,7 +134,8 @@ Commands declare(CLI::App& app, Invocation& inv, Raw& raw) {
   tune->add_option("--max-work", raw.tune_max_work, "refuse tuning over this many drone-ticks (default 1e10)");
 
   SweepArgs& sw = inv.sweep;
-  CLI::App* sweep = c.sweep = app.add_subcommand("sweep", "run a scene over the Cartesian product of --set values and --seeds (GNU parallel or Slurm)");
+  CLI::App* sweep = c.sweep =
+      app.add_subcommand("sweep", "run a scene over the Cartesian product of --set values and --seeds (GNU parallel or Slurm)");
   sweep->add_option("scene", sw.scene, "scene file (YAML)");
   sweep->add_option("--set", sw.sets, "KEY=VALUES: sweep KEY over a YAML list, e.g. drones[cf].controller.gains.kp=[[4,4,6],[6,6,8]]")
       ->expected(1)

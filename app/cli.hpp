@@ -28,8 +28,8 @@ struct RunArgs {
 };
 
 struct GuiArgs {
-  std::string scene;   ///< "" = scenes/click_demo.yaml
-  GuiOptions window;   ///< the window's options as run_window takes them (its defaults are the CLI's)
+  std::string scene;  ///< "" = scenes/click_demo.yaml
+  GuiOptions window;  ///< the window's options as run_window takes them (its defaults are the CLI's)
 };
 
 struct AnalyzeArgs {
@@ -48,8 +48,8 @@ struct TuneArgs {
 
 struct SweepArgs {
   std::string scene;
-  std::vector<std::string> sets;   ///< KEY=VALUES, in order
-  std::vector<int> set_columns;    ///< the position of each on the command line
+  std::vector<std::string> sets;  ///< KEY=VALUES, in order
+  std::vector<int> set_columns;   ///< the position of each on the command line
   std::vector<std::uint64_t> seeds;
   std::string out_dir, hosts, emit, gather, metric;
   int jobs = 0;

@@ -51,8 +51,7 @@ int run_command(const dronesim::cli::Invocation& inv) {
   if (args.duration && duration * scene.world.physics_hz > dronesim::kMaxTicks) {
     inv.fail("--duration", "longer than the limit of 1e12 physics ticks");
   }
-  dronesim::check_budget(scene, dronesim::estimate_cost(scene, std::round(duration * scene.world.physics_hz), true),
-                         args.budget);
+  dronesim::check_budget(scene, dronesim::estimate_cost(scene, std::round(duration * scene.world.physics_hz), true), args.budget);
   dronesim::RunOptions opt;
   opt.duration = args.duration;
   opt.seed = args.seed;
@@ -97,8 +96,8 @@ int run_command(const dronesim::cli::Invocation& inv) {
   const dronesim::RunSummary s = dronesim::run_scene(scene, opt);
   int crashed = 0;
   for (const auto& d : s.drones) crashed += d.crashed ? 1 : 0;
-  std::printf("%s: %.3f s simulated in %.3f s (%.1fx real time), %zu drones, %d crashed -> %s/\n", s.scene.c_str(),
-              s.sim_time_s, s.wall_time_s, s.real_time_factor, s.drones.size(), crashed, opt.out_dir.c_str());
+  std::printf("%s: %.3f s simulated in %.3f s (%.1fx real time), %zu drones, %d crashed -> %s/\n", s.scene.c_str(), s.sim_time_s,
+              s.wall_time_s, s.real_time_factor, s.drones.size(), crashed, opt.out_dir.c_str());
   for (const auto& d : s.drones) {
     if (d.crashed) std::printf("  %s crashed at t = %.3f s: %s\n", d.name.c_str(), d.crash_time_s, d.crash_reason.c_str());
   }
@@ -148,13 +147,13 @@ int tune_command(const dronesim::cli::Invocation& inv) {
     for (const auto& t : r.trials) j["trials"].push_back({{"kp", t.kp}, {"growth", t.growth}, {"period", t.period}});
     std::printf("%s\n", j.dump(2).c_str());
   } else if (!r.found) {
-    std::printf("%s, axis %s: no sustained oscillation for K_p up to %g: no ultimate gain\n",
-                scene.drones[index].name.c_str(), axis_name.c_str(), r.trials.back().kp);
+    std::printf("%s, axis %s: no sustained oscillation for K_p up to %g: no ultimate gain\n", scene.drones[index].name.c_str(),
+                axis_name.c_str(), r.trials.back().kp);
   } else {
-    std::printf("%s, axis %s: K_u = %.4g N/m, T_u = %.4g s (%zu simulations)\n", scene.drones[index].name.c_str(),
-                axis_name.c_str(), r.ku, r.tu, r.trials.size());
-    std::printf("Ziegler-Nichols: K_p = 0.6 K_u = %.4g, K_i = 1.2 K_u / T_u = %.4g, K_d = 0.075 K_u T_u = %.4g\n",
-                r.gains.kp, r.gains.ki, r.gains.kd);
+    std::printf("%s, axis %s: K_u = %.4g N/m, T_u = %.4g s (%zu simulations)\n", scene.drones[index].name.c_str(), axis_name.c_str(), r.ku,
+                r.tu, r.trials.size());
+    std::printf("Ziegler-Nichols: K_p = 0.6 K_u = %.4g, K_i = 1.2 K_u / T_u = %.4g, K_d = 0.075 K_u T_u = %.4g\n", r.gains.kp, r.gains.ki,
+                r.gains.kd);
   }
   return 0;
 }
@@ -185,13 +184,16 @@ int main(int argc, char** argv) {
         }
         return rc;
       }
-      case Command::run: return run_command(inv);
-      case Command::tune: return tune_command(inv);
-      case Command::analyze: return analyze_command(inv.analyze);
+      case Command::run:
+        return run_command(inv);
+      case Command::tune:
+        return tune_command(inv);
+      case Command::analyze:
+        return analyze_command(inv.analyze);
       case Command::sweep: {
         const dronesim::cli::SweepArgs& a = inv.sweep;
-        const dronesim::sweep::FlagColumns columns{inv.column("sweep"), inv.column("--out"), inv.column("--resume"),
-                                                   inv.column("--metric"), inv.column("--gather")};
+        const dronesim::sweep::FlagColumns columns{inv.column("sweep"), inv.column("--out"), inv.column("--resume"), inv.column("--metric"),
+                                                   inv.column("--gather")};
         if (!a.gather.empty()) return dronesim::sweep::gather(a.gather, a.metric, false, columns);
         dronesim::sweep::Options o;
         o.columns = columns;

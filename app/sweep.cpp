@@ -30,9 +30,8 @@ namespace fs = std::filesystem;
 namespace {
 
 /// The metrics of each drone that sweep.csv gathers from summary.json, in column order.
-const std::vector<std::string> kDroneMetrics = {"final_error_m",   "rms_error_m",     "max_error_m",
-                                                "overshoot_pct",   "rise_time_s",     "settling_time_s",
-                                                "steady_state_error_m", "crashed",   "collisions"};
+const std::vector<std::string> kDroneMetrics = {"final_error_m",   "rms_error_m",          "max_error_m", "overshoot_pct", "rise_time_s",
+                                                "settling_time_s", "steady_state_error_m", "crashed",     "collisions"};
 /// And of the swarm (scenes with more than one drone).
 const std::vector<std::string> kSwarmMetrics = {"min_separation_m", "collisions", "crashed"};
 
@@ -41,10 +40,10 @@ const std::vector<std::string> kSwarmMetrics = {"min_separation_m", "collisions"
 }
 
 struct ParsedSet {
-  std::string key;                  ///< as given
+  std::string key;  ///< as given
   KeyPath path;
   std::vector<YAML::Node> values;
-  std::vector<std::string> texts;   ///< each value as compact YAML, for names and columns
+  std::vector<std::string> texts;  ///< each value as compact YAML, for names and columns
   int column = 1;
 };
 
@@ -362,8 +361,7 @@ int run_parallel(const fs::path& dir, const Options& opt, const std::string& par
   std::size_t done_before = 0;
   for (const auto& [seq, st] : before) done_before += st == 0 ? 1 : 0;
 
-  std::vector<std::string> args = {parallel, "--will-cite", "--jobs",
-                                   opt.jobs > 0 ? std::to_string(opt.jobs) : std::string("100%"),
+  std::vector<std::string> args = {parallel,   "--will-cite",  "--jobs", opt.jobs > 0 ? std::to_string(opt.jobs) : std::string("100%"),
                                    "--joblog", joblog.string()};
   if (opt.resume) args.push_back("--resume-failed");
   if (!opt.hosts.empty()) {
@@ -409,7 +407,8 @@ int run_parallel(const fs::path& dir, const Options& opt, const std::string& par
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const std::size_t this_run = finished > done_before ? finished - done_before : 0;
       std::string eta = "ETA --:--:--";
-      if (this_run > 0 && finished < total) eta = "ETA " + clock_text(elapsed / static_cast<double>(this_run) * static_cast<double>(total - finished));
+      if (this_run > 0 && finished < total)
+        eta = "ETA " + clock_text(elapsed / static_cast<double>(this_run) * static_cast<double>(total - finished));
       if (finished >= total) eta = "in " + clock_text(elapsed);
       std::fprintf(stderr, "%ssweep: %zu/%zu done, %zu failed, %s%s", tty ? "\r" : "", ok, total, failed, eta.c_str(),
                    tty && w != pid ? "" : "\n");
@@ -430,8 +429,9 @@ int run(const Options& opt) {
   if (opt.emit.empty()) {
     parallel = find_on_path("parallel");
     if (parallel.empty()) {
-      fail_arg(opt.columns.sweep, "sweep", "GNU parallel is not installed (Debian: apt install parallel); "
-                           "or write the runs with --emit jobs or --emit slurm");
+      fail_arg(opt.columns.sweep, "sweep",
+               "GNU parallel is not installed (Debian: apt install parallel); "
+               "or write the runs with --emit jobs or --emit slurm");
     }
   }
   const fs::path dir = fs::absolute(opt.out_dir).lexically_normal();
@@ -452,8 +452,8 @@ int run(const Options& opt) {
     // The same sweep, or nothing: a resumed sweep must expand into the variants already there.
     for (const Variant& v : plan.variants) {
       if (read_file(dir / "variants" / (v.id + ".yaml")) != variant_file_text(plan, v)) {
-        fail_arg(opt.columns.resume, "--resume", "variant " + v.id + " in " + dir.string() +
-                                    " differs from this expansion; resume with the same scene and --set/--seeds");
+        fail_arg(opt.columns.resume, "--resume",
+                 "variant " + v.id + " in " + dir.string() + " differs from this expansion; resume with the same scene and --set/--seeds");
       }
     }
     if (fs::exists(dir / "variants" / (variant_id(plan.variants.size()) + ".yaml"))) {
@@ -489,8 +489,7 @@ int run(const Options& opt) {
     return 0;
   }
   if (opt.emit == "jobs") {
-    std::printf("sweep: %s/jobs.txt holds one command per variant; then `dronesim sweep --gather %s`\n", dir.c_str(),
-                dir.c_str());
+    std::printf("sweep: %s/jobs.txt holds one command per variant; then `dronesim sweep --gather %s`\n", dir.c_str(), dir.c_str());
     return 0;
   }
   const int status = run_parallel(dir, opt, parallel, plan.variants.size());
@@ -589,8 +588,8 @@ std::string plot(const fs::path& dir, const nlohmann::json& meta, const std::vec
       const std::vector<double>& c = it->second;
       double mean = 0;
       for (double v : c) mean += v / static_cast<double>(c.size());
-      data += exact(numeric ? xnum[xi] : static_cast<double>(xi)) + " " + exact(mean) + " " +
-              exact(*std::min_element(c.begin(), c.end())) + " " + exact(*std::max_element(c.begin(), c.end())) + "\n";
+      data += exact(numeric ? xnum[xi] : static_cast<double>(xi)) + " " + exact(mean) + " " + exact(*std::min_element(c.begin(), c.end())) +
+              " " + exact(*std::max_element(c.begin(), c.end())) + "\n";
     }
     data += "\n\n";  // a gnuplot data block per line
   }
@@ -599,9 +598,10 @@ std::string plot(const fs::path& dir, const nlohmann::json& meta, const std::vec
   const bool seeds = meta.value("seeds", false);
   std::string gp = "# Draws sweep.png from sweep_plot.dat (x, mean, min, max per block): `gnuplot sweep.gp` here.\n";
   gp += "set terminal pngcairo size 960,600 font \",11\"\nset output 'sweep.png'\n";
-  gp += "set title " + gp_string(fs::path(meta.value("scene", "")).filename().string() + ": " + metric +
-                                 (metric.find('.') == std::string::npos ? " (worst drone)" : "") +
-                                 (seeds ? ", mean over seeds, band min to max" : "")) + " noenhanced\n";
+  gp += "set title " +
+        gp_string(fs::path(meta.value("scene", "")).filename().string() + ": " + metric +
+                  (metric.find('.') == std::string::npos ? " (worst drone)" : "") + (seeds ? ", mean over seeds, band min to max" : "")) +
+        " noenhanced\n";
   gp += "set xlabel " + gp_string(keys.empty() ? std::string("seed") : keys[0]) + " noenhanced\n";
   gp += "set ylabel " + gp_string(metric) + " noenhanced\nset grid\nset key below noenhanced\n";
   gp += "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
@@ -733,8 +733,8 @@ int gather(const std::string& dir_text, const std::string& metric_arg, bool quie
   write_file_atomically((dir / "sweep.csv").string(), csv);
   const std::string not_drawn = plot(dir, meta, rows, metric);
   if (!quiet) {
-    std::printf("sweep: %zu variants, %zu ok, %zu failed, %zu missing -> %s/sweep.csv%s\n", rows.size(),
-                rows.size() - failed - missing, failed, missing, dir.c_str(), not_drawn.empty() ? ", sweep.png" : "");
+    std::printf("sweep: %zu variants, %zu ok, %zu failed, %zu missing -> %s/sweep.csv%s\n", rows.size(), rows.size() - failed - missing,
+                failed, missing, dir.c_str(), not_drawn.empty() ? ", sweep.png" : "");
     if (!not_drawn.empty()) std::printf("sweep: sweep.png not drawn: %s; %s/sweep.gp draws it\n", not_drawn.c_str(), dir.c_str());
   }
   return failed + missing == 0 ? 0 : 1;

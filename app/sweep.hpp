@@ -32,9 +32,9 @@ struct Options {
   std::vector<SetArg> sets;
   std::vector<std::uint64_t> seeds;  ///< empty: the scene's own seed
   std::string out_dir;
-  int jobs = 0;        ///< concurrent runs (GNU parallel --jobs, Slurm's %M); 0 = this machine's cores
-  std::string hosts;   ///< GNU parallel --sshloginfile
-  std::string emit;    ///< "": run with GNU parallel; "slurm": write sweep.sbatch; "jobs": write only
+  int jobs = 0;       ///< concurrent runs (GNU parallel --jobs, Slurm's %M); 0 = this machine's cores
+  std::string hosts;  ///< GNU parallel --sshloginfile
+  std::string emit;   ///< "": run with GNU parallel; "slurm": write sweep.sbatch; "jobs": write only
   bool resume = false;
   std::string metric = "final_error_m";
   std::string program;  ///< the dronesim executable the jobs run ("" = this one)

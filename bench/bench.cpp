@@ -30,8 +30,7 @@ namespace {
 using namespace dronesim;
 
 std::shared_ptr<const QuadrotorModel> seed_model() {
-  static auto m = std::make_shared<const QuadrotorModel>(
-      load_model(std::string(DRONESIM_SOURCE_ROOT) + "/assets/drones/seed_quad.yaml"));
+  static auto m = std::make_shared<const QuadrotorModel>(load_model(std::string(DRONESIM_SOURCE_ROOT) + "/assets/drones/seed_quad.yaml"));
   return m;
 }
 
@@ -57,11 +56,9 @@ Scene swarm(int n, double physics_hz, double control_hz, double position_hz) {
 
 /// us_per_drone_step: wall time / (drone-steps / 1e6); rtf: simulated seconds per wall second.
 void report(benchmark::State& state, long drone_steps, double sim_seconds_per_iter) {
-  state.counters["us_per_drone_step"] = benchmark::Counter(
-      static_cast<double>(drone_steps) * static_cast<double>(state.iterations()) / 1e6,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["rtf"] = benchmark::Counter(sim_seconds_per_iter * static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["us_per_drone_step"] = benchmark::Counter(static_cast<double>(drone_steps) * static_cast<double>(state.iterations()) / 1e6,
+                                                           benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["rtf"] = benchmark::Counter(sim_seconds_per_iter * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 /// The floor: raw Bullet, N bare boxes (same shape, mass, inertia, ground), four forces each per step.
@@ -181,8 +178,8 @@ void BM_LoadScene1000(benchmark::State& state) {
     std::ofstream out(path);
     out << "name: load\nduration: 1\ndrones:\n";
     for (int i = 0; i < 1000; ++i) {
-      out << "  - {name: d" << i << ", model: " << DRONESIM_SOURCE_ROOT << "/assets/drones/seed_quad.yaml, position: ["
-          << 2 * (i % 32) << ", " << 2 * (i / 32) << ", 2], controller: {type: cascaded, gains: {kp: [12, 12, 12]}}}\n";
+      out << "  - {name: d" << i << ", model: " << DRONESIM_SOURCE_ROOT << "/assets/drones/seed_quad.yaml, position: [" << 2 * (i % 32)
+          << ", " << 2 * (i / 32) << ", 2], controller: {type: cascaded, gains: {kp: [12, 12, 12]}}}\n";
     }
   }
   for (auto _ : state) benchmark::DoNotOptimize(load_scene(path));
@@ -200,7 +197,7 @@ void BM_Render640x480(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   Scene s = swarm(n, 1000, 500, 250);
   s.camera.position = {-6, -6, 8};
-  s.camera.look_at = {std::sqrt(n) , std::sqrt(n), 0};
+  s.camera.look_at = {std::sqrt(n), std::sqrt(n), 0};
   World w(s, 0);
   Renderer r(RenderOptions{640, 480}, default_mesh_dir());
   for (auto _ : state) benchmark::DoNotOptimize(r.render(w, s.camera));
@@ -227,7 +224,9 @@ class TableReporter : public benchmark::ConsoleReporter {
       row.raw_us = get("raw_us");
       row.full_us = get("full_us");
       row.ratio = get("ratio");
-      row.ms = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond ? 1.0 : r.time_unit == benchmark::kMicrosecond ? 1e-3 : 1e-6);
+      row.ms = r.GetAdjustedRealTime() * (r.time_unit == benchmark::kMillisecond   ? 1.0
+                                          : r.time_unit == benchmark::kMicrosecond ? 1e-3
+                                                                                   : 1e-6);
       rows[r.run_name.str()] = row;
     }
   }
@@ -258,26 +257,27 @@ int main(int argc, char** argv) {
   if (!markdown) return 0;
   const auto& R = reporter.rows;
   const auto at = [&](const std::string& k) { return R.count(k) ? R.at(k) : TableReporter::Row{}; };
-  std::printf("\n| drones | raw Bullet µs/drone-step | full µs/drone-step | full / raw (paired) | full RTF | with telemetry µs/drone-step | gym rates (240/48 Hz) RTF |\n");
+  std::printf(
+      "\n| drones | raw Bullet µs/drone-step | full µs/drone-step | full / raw (paired) | full RTF | with telemetry µs/drone-step | gym "
+      "rates (240/48 Hz) RTF |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int n_drones : {1, 10, 100, 1000, 10000}) {
     const std::string a = "/" + std::to_string(n_drones) + "/real_time";
-    const auto pair = at("BM_FullOverRaw" + a), full = at("BM_Full" + a), tel = at("BM_FullTelemetry" + a),
-               gym = at("BM_FullGymRates" + a);
+    const auto pair = at("BM_FullOverRaw" + a), full = at("BM_Full" + a), tel = at("BM_FullTelemetry" + a), gym = at("BM_FullGymRates" + a);
     const auto cell = [](double v, const char* fmt) {
       char buf[32];
       if (v <= 0) return std::string("—");
       std::snprintf(buf, sizeof buf, fmt, v);
       return std::string(buf);
     };
-    std::printf("| %d | %s | %s | %s | %s | %s | %s |\n", n_drones, cell(pair.raw_us, "%.3f").c_str(),
-                cell(pair.full_us, "%.3f").c_str(), cell(pair.ratio, "%.2f").c_str(), cell(full.rtf, "%.1f").c_str(),
-                cell(tel.us, "%.3f").c_str(), cell(gym.rtf, "%.0f").c_str());
+    std::printf("| %d | %s | %s | %s | %s | %s | %s |\n", n_drones, cell(pair.raw_us, "%.3f").c_str(), cell(pair.full_us, "%.3f").c_str(),
+                cell(pair.ratio, "%.2f").c_str(), cell(full.rtf, "%.1f").c_str(), cell(tel.us, "%.3f").c_str(),
+                cell(gym.rtf, "%.0f").c_str());
   }
   for (int n_drones : {100, 1000}) {
     const std::string a = "/" + std::to_string(n_drones) + "/real_time";
-    std::printf("\nFull / raw with downwash, %d drones: %.2f (without: %.2f)", n_drones,
-                at("BM_FullOverRawDownwash" + a).ratio, at("BM_FullOverRaw" + a).ratio);
+    std::printf("\nFull / raw with downwash, %d drones: %.2f (without: %.2f)", n_drones, at("BM_FullOverRawDownwash" + a).ratio,
+                at("BM_FullOverRaw" + a).ratio);
   }
   std::printf("\nScene loading, 1000 drones: %.1f ms\n", at("BM_LoadScene1000/real_time").ms);
   std::printf("Off-screen rendering 640x480: ");

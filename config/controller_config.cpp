@@ -77,5 +77,4 @@ void read_controller_config(const YamlMap& parent, std::string_view key, ctrl::C
   if (const std::string why = ctrl::validate(c); !why.empty()) block.fail(key_of(why), why);
 }
 
-
 }  // namespace dronesim

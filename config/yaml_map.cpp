@@ -35,10 +35,8 @@ std::string escaped(const std::string& text) {
   return out;
 }
 
-std::string format_error(const std::string& file, int line, int col, const std::string& field,
-                         const std::string& what) {
-  return escaped(file) + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + escaped(field) + ": " +
-         escaped(what);
+std::string format_error(const std::string& file, int line, int col, const std::string& field, const std::string& what) {
+  return escaped(file) + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + escaped(field) + ": " + escaped(what);
 }
 
 /// Where a second document starts, if the text has one.
@@ -97,8 +95,8 @@ YAML::Node load_yaml_file(const std::string& path) {
     // (jbeder/yaml-cpp#1040, fixed upstream by #1319; found by fuzz_system). The parser is asked
     // for at most two documents instead.
     if (const std::optional<YAML::Mark> second = second_document(text.str())) {
-      throw InputError(path, second->line >= 0 ? second->line + 1 : 1, second->column >= 0 ? second->column + 1 : 1,
-                       "document", "a second YAML document; a file holds one");
+      throw InputError(path, second->line >= 0 ? second->line + 1 : 1, second->column >= 0 ? second->column + 1 : 1, "document",
+                       "a second YAML document; a file holds one");
     }
     YAML::Node root = YAML::Load(text.str());
     if (!root.IsMap()) {
@@ -112,8 +110,7 @@ YAML::Node load_yaml_file(const std::string& path) {
   }
 }
 
-YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path)
-    : node_(node), file_(std::move(file)), path_(std::move(path)) {
+YamlMap::YamlMap(const YAML::Node& node, std::string file, std::string path) : node_(node), file_(std::move(file)), path_(std::move(path)) {
   if (!node_.IsMap()) fail_at(node_, path_.empty() ? "document" : path_, "expected a mapping");
   std::vector<std::string> seen;
   for (const auto& kv : node_) {
@@ -184,9 +181,7 @@ YAML::Node YamlMap::get(std::string_view key) const {
   return n ? n : YAML::Node(YAML::NodeType::Undefined);
 }
 
-std::string YamlMap::field(std::string_view key) const {
-  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
-}
+std::string YamlMap::field(std::string_view key) const { return path_.empty() ? std::string(key) : path_ + "." + std::string(key); }
 
 void YamlMap::fail_at(const YAML::Node& at, const std::string& field_name, const std::string& what) const {
   const YAML::Mark m = at.Mark();
@@ -257,8 +252,7 @@ bool YamlMap::boolean(std::string_view key, std::optional<bool> fallback) const 
   const YAML::Node n = required(key);
   try {
     if (n.IsScalar()) return n.as<bool>();
-  } catch (const YAML::Exception&) {
-  }
+  } catch (const YAML::Exception&) {}
   fail_at(n, field(key), "expected true or false, got '" + n.Scalar() + "'");
 }
 

@@ -10,9 +10,12 @@ namespace dronesim::ctrl {
 
 const char* to_string(Stability s) {
   switch (s) {
-    case Stability::asymptotically_stable: return "asymptotically stable";
-    case Stability::marginally_stable: return "marginally stable";
-    case Stability::unstable: return "unstable";
+    case Stability::asymptotically_stable:
+      return "asymptotically stable";
+    case Stability::marginally_stable:
+      return "marginally stable";
+    case Stability::unstable:
+      return "unstable";
   }
   return "?";
 }
@@ -24,12 +27,10 @@ EigenReport analyse_eigenvalues(const Eigen::MatrixXd& A) {
   const double tol = 1e-7 * std::max(1.0, A.norm());
   for (Eigen::Index i = 0; i < ev.size(); ++i) {
     // Clean round-off so that 1e-17 prints as 0.
-    r.eigenvalues.emplace_back(std::abs(ev[i].real()) < tol ? 0.0 : ev[i].real(),
-                               std::abs(ev[i].imag()) < tol ? 0.0 : ev[i].imag());
+    r.eigenvalues.emplace_back(std::abs(ev[i].real()) < tol ? 0.0 : ev[i].real(), std::abs(ev[i].imag()) < tol ? 0.0 : ev[i].imag());
   }
-  std::sort(r.eigenvalues.begin(), r.eigenvalues.end(), [](const auto& a, const auto& b) {
-    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
-  });
+  std::sort(r.eigenvalues.begin(), r.eigenvalues.end(),
+            [](const auto& a, const auto& b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag(); });
 
   double max_re = -1e300;
   for (const auto& l : r.eigenvalues) max_re = std::max(max_re, l.real());
@@ -40,8 +41,7 @@ EigenReport analyse_eigenvalues(const Eigen::MatrixXd& A) {
   }
   if (max_re < -tol) {
     r.stability = Stability::asymptotically_stable;
-    r.verdict = "asymptotically stable: every eigenvalue has negative real part (slowest decay rate " +
-                std::to_string(-max_re) + " 1/s)";
+    r.verdict = "asymptotically stable: every eigenvalue has negative real part (slowest decay rate " + std::to_string(-max_re) + " 1/s)";
     return r;
   }
   // Eigenvalues on the imaginary axis: compare algebraic and geometric multiplicity.
@@ -78,8 +78,7 @@ Eigen::MatrixXd cascaded_closed_loop(const ControllerConfig& config, const Vehic
     s.p_W = x.segment<3>(0);
     s.v_W = x.segment<3>(3);
     const Eigen::Vector3d phi = x.segment<3>(6);
-    s.q_WB = phi.norm() > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(phi.norm(), phi.normalized()))
-                            : Eigen::Quaterniond::Identity();
+    s.q_WB = phi.norm() > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(phi.norm(), phi.normalized())) : Eigen::Quaterniond::Identity();
     s.w_B = x.segment<3>(9);
     CascadedController ctl(c, vehicle);
     ctl.set_integral(z.tail<3>());

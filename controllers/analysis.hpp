@@ -15,7 +15,7 @@ enum class Stability { asymptotically_stable, marginally_stable, unstable };
 struct EigenReport {
   std::vector<std::complex<double>> eigenvalues;  ///< sorted by real part, then imaginary
   Stability stability = Stability::unstable;
-  std::string verdict;                            ///< one sentence: which and why
+  std::string verdict;  ///< one sentence: which and why
 };
 
 /// Eigenvalues of A and the stability of x_dot = A x. Eigenvalues on the imaginary axis count

@@ -12,13 +12,11 @@ AttitudeErrors attitude_errors(const Eigen::Matrix3d& R, const Eigen::Vector3d& 
   return e;
 }
 
-Eigen::Vector3d geometric_torque(const AttitudeGains& gains, const Eigen::Matrix3d& J, const Eigen::Matrix3d& R,
-                                 const Eigen::Vector3d& w_B, const Eigen::Matrix3d& R_d,
-                                 const Eigen::Vector3d& w_d, const Eigen::Vector3d& wdot_d) {
+Eigen::Vector3d geometric_torque(const AttitudeGains& gains, const Eigen::Matrix3d& J, const Eigen::Matrix3d& R, const Eigen::Vector3d& w_B,
+                                 const Eigen::Matrix3d& R_d, const Eigen::Vector3d& w_d, const Eigen::Vector3d& wdot_d) {
   const AttitudeErrors e = attitude_errors(R, w_B, R_d, w_d);
   const Eigen::Matrix3d RtRd = R.transpose() * R_d;
-  return -gains.k_R.cwiseProduct(e.e_R) - gains.k_w.cwiseProduct(e.e_w) + w_B.cross(J * w_B) -
-         J * (hat(w_B) * RtRd * w_d - RtRd * wdot_d);
+  return -gains.k_R.cwiseProduct(e.e_R) - gains.k_w.cwiseProduct(e.e_w) + w_B.cross(J * w_B) - J * (hat(w_B) * RtRd * w_d - RtRd * wdot_d);
 }
 
 Eigen::Vector3d euler_pd_torque(const AttitudeGains& gains, const Eigen::Matrix3d& R, const Eigen::Vector3d& w_B,

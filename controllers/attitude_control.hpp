@@ -15,7 +15,7 @@
 namespace dronesim::ctrl {
 
 struct AttitudeGains {
-  Eigen::Vector3d k_R{0.8, 0.8, 0.3};    ///< N*m/rad
+  Eigen::Vector3d k_R{0.8, 0.8, 0.3};     ///< N*m/rad
   Eigen::Vector3d k_w{0.12, 0.12, 0.08};  ///< N*m/(rad/s)
 };
 
@@ -29,9 +29,8 @@ AttitudeErrors attitude_errors(const Eigen::Matrix3d& R, const Eigen::Vector3d& 
                                const Eigen::Vector3d& w_d);
 
 /// Geometric attitude control on SO(3).
-Eigen::Vector3d geometric_torque(const AttitudeGains& gains, const Eigen::Matrix3d& J, const Eigen::Matrix3d& R,
-                                 const Eigen::Vector3d& w_B, const Eigen::Matrix3d& R_d,
-                                 const Eigen::Vector3d& w_d, const Eigen::Vector3d& wdot_d);
+Eigen::Vector3d geometric_torque(const AttitudeGains& gains, const Eigen::Matrix3d& J, const Eigen::Matrix3d& R, const Eigen::Vector3d& w_B,
+                                 const Eigen::Matrix3d& R_d, const Eigen::Vector3d& w_d, const Eigen::Vector3d& wdot_d);
 
 /// Euler-angle PD attitude control (for comparison only).
 Eigen::Vector3d euler_pd_torque(const AttitudeGains& gains, const Eigen::Matrix3d& R, const Eigen::Vector3d& w_B,

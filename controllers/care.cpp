@@ -24,8 +24,8 @@ Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
   return 0.5 * (X + X.transpose());
 }
 
-double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                     const Eigen::MatrixXd& R, const Eigen::MatrixXd& P, bool relative) {
+double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                     const Eigen::MatrixXd& P, bool relative) {
   const Eigen::MatrixXd PGP = P * B * R.ldlt().solve(B.transpose()) * P;
   const double r = (A.transpose() * P + P * A - PGP + Q).norm();
   if (!relative) return r;
@@ -38,16 +38,15 @@ double spectral_abscissa(const Eigen::MatrixXd& A) {
   return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues().real().maxCoeff();
 }
 
-double lqr_cost(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                const Eigen::MatrixXd& R, const Eigen::MatrixXd& K, const Eigen::VectorXd& x0) {
+double lqr_cost(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                const Eigen::MatrixXd& K, const Eigen::VectorXd& x0) {
   const Eigen::MatrixXd Acl = A - B * K;
   if (spectral_abscissa(Acl) >= 0.0) return std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd P = solve_lyapunov(Acl, Q + K.transpose() * R * K);
   return x0.dot(P * x0);
 }
 
-CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                        const Eigen::MatrixXd& R) {
+CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
   const Eigen::Index n = A.rows();
   CareSolution out;
   const Eigen::MatrixXd R_inv_Bt = R.ldlt().solve(B.transpose());

@@ -27,9 +27,12 @@ bool parse_external_input(std::string_view name, ExternalInput& out) {
 
 const char* to_string(ExternalInput input) {
   switch (input) {
-    case ExternalInput::rotors: return "rotors";
-    case ExternalInput::wrench: return "wrench";
-    case ExternalInput::ctbr: return "ctbr";
+    case ExternalInput::rotors:
+      return "rotors";
+    case ExternalInput::wrench:
+      return "wrench";
+    case ExternalInput::ctbr:
+      return "ctbr";
   }
   return "?";
 }
@@ -43,17 +46,19 @@ bool parse_attitude_law(std::string_view name, AttitudeLaw& out) {
 
 const char* to_string(ControllerType type) {
   switch (type) {
-    case ControllerType::open_loop: return "open_loop";
-    case ControllerType::cascaded: return "cascaded";
-    case ControllerType::lqr: return "lqr";
-    case ControllerType::external: return "external";
+    case ControllerType::open_loop:
+      return "open_loop";
+    case ControllerType::cascaded:
+      return "cascaded";
+    case ControllerType::lqr:
+      return "lqr";
+    case ControllerType::external:
+      return "external";
   }
   return "?";
 }
 
-double ControllerDiagnostics::attitude_error(const Eigen::Quaterniond& q_WB) const {
-  return rotation_angle(q_WB.toRotationMatrix(), R_d);
-}
+double ControllerDiagnostics::attitude_error(const Eigen::Quaterniond& q_WB) const { return rotation_angle(q_WB.toRotationMatrix(), R_d); }
 
 void ExternalController::reset() { given_ = false; }
 
@@ -61,9 +66,12 @@ Wrench ExternalController::update(const State& x, const Setpoint& /*sp*/) {
   const Wrench hover{vehicle_.mass * vehicle_.gravity, Eigen::Vector3d::Zero()};
   if (!given_) return hover;
   switch (config_.input) {
-    case ExternalInput::rotors: return hover;  // the world applies the rotor speeds; this is only logged
-    case ExternalInput::wrench: return Wrench{command_[0], command_.tail<3>()};
-    case ExternalInput::ctbr: break;
+    case ExternalInput::rotors:
+      return hover;  // the world applies the rotor speeds; this is only logged
+    case ExternalInput::wrench:
+      return Wrench{command_[0], command_.tail<3>()};
+    case ExternalInput::ctbr:
+      break;
   }
   // Body-rate loop: tau = J K_w (w_d - w) + w x (J w) (the gyroscopic term cancelled).
   const Eigen::Vector3d& w = x.w_B;
@@ -106,15 +114,15 @@ Wrench CascadedController::update(const State& x, const Setpoint& sp) {
     diag_.R_d = target_.R_d;
     diag_.integral = position_.integral();
     diag_.thrust_limited = target_.vertical_limited;
-    if (config_.position.rate_feedforward && inner_steps_ > 0) target_.w_d = vee(R_d_prev.transpose() * target_.R_d - target_.R_d.transpose() * R_d_prev) / (2.0 * dt_outer);
+    if (config_.position.rate_feedforward && inner_steps_ > 0)
+      target_.w_d = vee(R_d_prev.transpose() * target_.R_d - target_.R_d.transpose() * R_d_prev) / (2.0 * dt_outer);
   }
   ++inner_steps_;
 
   Wrench out;
   out.thrust = position_.thrust_for(target_.f_W, R);
   if (config_.attitude == AttitudeLaw::geometric) {
-    out.torque_B = geometric_torque(config_.attitude_gains, vehicle_.J, R, x.w_B, target_.R_d, target_.w_d,
-                                    Eigen::Vector3d::Zero());
+    out.torque_B = geometric_torque(config_.attitude_gains, vehicle_.J, R, x.w_B, target_.R_d, target_.w_d, Eigen::Vector3d::Zero());
   } else {
     out.torque_B = euler_pd_torque(config_.attitude_gains, R, x.w_B, target_.R_d, target_.w_d);
   }
@@ -163,8 +171,7 @@ std::string validate(const ControllerConfig& c) {
 std::string validate(const ControllerConfig& c, double physics_hz) {
   if (std::string why = validate(c); !why.empty()) return why;
   if (!divides_rate(c.rate_hz, physics_hz)) {
-    return "rate_hz (" + format_number(c.rate_hz) + " Hz) must divide the physics rate (" + format_number(physics_hz) +
-           " Hz) evenly";
+    return "rate_hz (" + format_number(c.rate_hz) + " Hz) must divide the physics rate (" + format_number(physics_hz) + " Hz) evenly";
   }
   return {};
 }
@@ -172,10 +179,14 @@ std::string validate(const ControllerConfig& c, double physics_hz) {
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config, const VehicleParams& vehicle,
                                             std::shared_ptr<const LqrDesign> design) {
   switch (config.type) {
-    case ControllerType::open_loop: return std::make_unique<OpenLoopController>(config, vehicle);
-    case ControllerType::cascaded: return std::make_unique<CascadedController>(config, vehicle);
-    case ControllerType::lqr: return std::make_unique<LqrController>(config, vehicle, std::move(design));
-    case ControllerType::external: return std::make_unique<ExternalController>(config, vehicle);
+    case ControllerType::open_loop:
+      return std::make_unique<OpenLoopController>(config, vehicle);
+    case ControllerType::cascaded:
+      return std::make_unique<CascadedController>(config, vehicle);
+    case ControllerType::lqr:
+      return std::make_unique<LqrController>(config, vehicle, std::move(design));
+    case ControllerType::external:
+      return std::make_unique<ExternalController>(config, vehicle);
   }
   return nullptr;
 }

@@ -62,13 +62,13 @@ struct ControllerConfig {
 
 /// What the controller last computed, for telemetry and the GUI.
 struct ControllerDiagnostics {
-  Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();  ///< desired attitude
-  Eigen::Vector3d integral = Eigen::Vector3d::Zero(); ///< position I terms, N
+  Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();   ///< desired attitude
+  Eigen::Vector3d integral = Eigen::Vector3d::Zero();  ///< position I terms, N
   /// The vertical force the position loop asked for exceeds the thrust limit (reported in
   /// telemetry's `saturated` with the mixer's clipping).
   bool thrust_limited = false;
-  double state_cost = 0.0;                            ///< LQR: integral of x^T Q x so far
-  double control_cost = 0.0;                          ///< LQR: integral of u^T R u so far
+  double state_cost = 0.0;    ///< LQR: integral of x^T Q x so far
+  double control_cost = 0.0;  ///< LQR: integral of u^T R u so far
 
   /// Angle between an attitude and the last desired one, rad (computed on demand: it is only
   /// needed when logging, not on every control step).

@@ -19,8 +19,8 @@ namespace dronesim::ctrl {
 /// Body rates that follow the jerk `j_W` (and the yaw rate) with the attitude R_d and thrust
 /// f = f_W . b3 (N) of a vehicle of `mass` kg. Below `min_thrust` the axis is taken as still
 /// (h = 0): with no thrust, jerk cannot turn it.
-inline Eigen::Vector3d flat_body_rates(const Eigen::Matrix3d& R_d, double thrust, double mass, const Eigen::Vector3d& j_W,
-                                       double yaw_rate, double min_thrust) {
+inline Eigen::Vector3d flat_body_rates(const Eigen::Matrix3d& R_d, double thrust, double mass, const Eigen::Vector3d& j_W, double yaw_rate,
+                                       double min_thrust) {
   const Eigen::Vector3d b1 = R_d.col(0), b2 = R_d.col(1), b3 = R_d.col(2);
   Eigen::Vector3d h = Eigen::Vector3d::Zero();
   if (thrust > min_thrust) h = mass / thrust * (j_W - b3.dot(j_W) * b3);

@@ -51,8 +51,7 @@ Linearization hover_linearization(const VehicleParams& veh) {
   return lin;
 }
 
-Eigen::MatrixXd numerical_jacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& F,
-                                   const Eigen::VectorXd& x) {
+Eigen::MatrixXd numerical_jacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& F, const Eigen::VectorXd& x) {
   const Eigen::VectorXd f0 = F(x);
   Eigen::MatrixXd Jac(f0.size(), x.size());
   for (Eigen::Index j = 0; j < x.size(); ++j) {

@@ -33,8 +33,7 @@ struct Linearization {
 Linearization hover_linearization(const VehicleParams& vehicle);
 
 /// Central-difference Jacobian of F at x (columns: d F / d x_j).
-Eigen::MatrixXd numerical_jacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& F,
-                                   const Eigen::VectorXd& x);
+Eigen::MatrixXd numerical_jacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& F, const Eigen::VectorXd& x);
 
 /// Rotation vector (log map) of a rotation matrix.
 Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R);

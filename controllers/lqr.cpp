@@ -7,7 +7,6 @@
 
 #include "controllers/flatness.hpp"
 
-
 namespace dronesim::ctrl {
 
 LqrDesign design_hover_lqr(const VehicleParams& vehicle, const LqrSettings& settings) {
@@ -33,8 +32,7 @@ LqrDesign design_hover_lqr(const VehicleParams& vehicle, const LqrSettings& sett
   return d;
 }
 
-LqrController::LqrController(const ControllerConfig& config, const VehicleParams& vehicle,
-                             std::shared_ptr<const LqrDesign> design)
+LqrController::LqrController(const ControllerConfig& config, const VehicleParams& vehicle, std::shared_ptr<const LqrDesign> design)
     : Controller(config, vehicle) {
   install(config, design ? *design : design_hover_lqr(vehicle_, config.lqr));
 }

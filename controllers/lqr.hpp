@@ -16,12 +16,12 @@
 namespace dronesim::ctrl {
 
 struct LqrDesign {
-  Linearization plant;       ///< rigid-body A (12 x 12), B (12 x 4) at hover
-  Eigen::MatrixXd A, B;      ///< the design model (augmented with the motor lag when tau > 0)
-  Eigen::MatrixXd Q, R;      ///< weights (zero on the wrench states)
-  CareSolution care;         ///< P, K, residual
-  Eigen::MatrixXd K;         ///< gain in use (scaled), 4 x 12 or 4 x 16
-  bool motor_states = false; ///< the design includes the motor lag
+  Linearization plant;        ///< rigid-body A (12 x 12), B (12 x 4) at hover
+  Eigen::MatrixXd A, B;       ///< the design model (augmented with the motor lag when tau > 0)
+  Eigen::MatrixXd Q, R;       ///< weights (zero on the wrench states)
+  CareSolution care;          ///< P, K, residual
+  Eigen::MatrixXd K;          ///< gain in use (scaled), 4 x 12 or 4 x 16
+  bool motor_states = false;  ///< the design includes the motor lag
 };
 
 /// Solves the hover LQR for a vehicle and weights; care.ok tells whether it succeeded.

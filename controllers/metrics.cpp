@@ -106,16 +106,15 @@ StepMetrics MetricsAccumulator::step() const {
   return m;
 }
 
-StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>& y, double y0, double r,
-                         double band_abs) {
+StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>& y, double y0, double r, double band_abs) {
   // A scalar step is a 3-D step along x.
   std::vector<Eigen::Vector3d> p(std::min(t.size(), y.size()));
   for (std::size_t i = 0; i < p.size(); ++i) p[i] = Eigen::Vector3d(y[i], 0.0, 0.0);
   return step_metrics_3d(t, p, Eigen::Vector3d(y0, 0.0, 0.0), Eigen::Vector3d(r, 0.0, 0.0), band_abs);
 }
 
-StepMetrics step_metrics_3d(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p,
-                            const Eigen::Vector3d& p0, const Eigen::Vector3d& r, double band_abs) {
+StepMetrics step_metrics_3d(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p, const Eigen::Vector3d& p0,
+                            const Eigen::Vector3d& r, double band_abs) {
   MetricsAccumulator acc(band_abs);
   for (std::size_t i = 0; i < std::min(t.size(), p.size()); ++i) acc.add(t[i], p[i], r, p0);
   return acc.step();

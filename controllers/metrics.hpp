@@ -32,13 +32,12 @@ struct TrackingMetrics {
 };
 
 /// Scalar step response; t and y have equal length (>= 2), t[0] is the step time.
-StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>& y, double y0, double r,
-                         double band_abs = 0.02);
+StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>& y, double y0, double r, double band_abs = 0.02);
 
 /// 3-D step: projects p(t) - p0 on the direction of r - p0. With no step (|r - p0| < 1 mm) the
 /// overshoot and rise time are NaN and settling uses |p - r| against band_abs.
-StepMetrics step_metrics_3d(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p,
-                            const Eigen::Vector3d& p0, const Eigen::Vector3d& r, double band_abs = 0.02);
+StepMetrics step_metrics_3d(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& p, const Eigen::Vector3d& p0,
+                            const Eigen::Vector3d& r, double band_abs = 0.02);
 
 TrackingMetrics tracking_metrics(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& p_ref);
 
@@ -77,9 +76,9 @@ class MetricsAccumulator {
   double t0_ = 0.0;
   Eigen::Vector3d p0_ = Eigen::Vector3d::Zero(), r_ = Eigen::Vector3d::Zero(), u_ = Eigen::Vector3d::Zero();
   double len_ = 0.0, band_ = 0.0, peak_ = 0.0, t10_ = 0.0, t90_ = 0.0;
-  bool outside_ = false;      ///< the last sample was outside the band
+  bool outside_ = false;  ///< the last sample was outside the band
   bool ever_outside_ = false;
-  double settled_at_ = 0.0;   ///< time of the first sample back inside after the last one out
+  double settled_at_ = 0.0;  ///< time of the first sample back inside after the last one out
   std::vector<Eigen::Vector3d> block_sums_;
   std::vector<std::size_t> block_counts_;
   std::size_t block_ = 1;

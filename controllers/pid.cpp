@@ -15,8 +15,7 @@ double Pid::filtered_derivative(double raw, double dt) {
   return d;
 }
 
-double Pid::update_with_rates(double r, double y, double r_dot, double y_dot, double dt,
-                              bool external_saturation) {
+double Pid::update_with_rates(double r, double y, double r_dot, double y_dot, double dt, bool external_saturation) {
   const double d = filtered_derivative(r_dot - y_dot, dt);
   prev_y_ = y;
   has_prev_ = true;

@@ -24,8 +24,8 @@ struct PidGains {
 };
 
 struct PidLimits {
-  double u_min = -std::numeric_limits<double>::infinity();  ///< output clamp, low
-  double u_max = std::numeric_limits<double>::infinity();   ///< output clamp, high
+  double u_min = -std::numeric_limits<double>::infinity();   ///< output clamp, low
+  double u_max = std::numeric_limits<double>::infinity();    ///< output clamp, high
   double i_limit = std::numeric_limits<double>::infinity();  ///< |integral term| bound, output units
   /// The integrator sees the error clamped to [-i_zone, i_zone] (error units): near the setpoint
   /// it learns the steady disturbance at full rate, while a large step's transient feeds it no
@@ -37,8 +37,7 @@ struct PidLimits {
 class Pid {
  public:
   Pid() = default;
-  Pid(const PidGains& gains, const PidLimits& limits, double tau_d = 0.0)
-      : gains_(gains), limits_(limits), tau_d_(tau_d) {}
+  Pid(const PidGains& gains, const PidLimits& limits, double tau_d = 0.0) : gains_(gains), limits_(limits), tau_d_(tau_d) {}
 
   void set_gains(const PidGains& gains) { gains_ = gains; }
   void set_limits(const PidLimits& limits) { limits_ = limits; }
@@ -51,8 +50,7 @@ class Pid {
 
   /// One step with measured rates (r_dot, y_dot) supplied. external_saturation is the caller's
   /// report that the actuator downstream saturated on the previous command.
-  double update_with_rates(double r, double y, double r_dot, double y_dot, double dt,
-                           bool external_saturation = false);
+  double update_with_rates(double r, double y, double r_dot, double y_dot, double dt, bool external_saturation = false);
 
   /// One step, derivative from successive measurements of y.
   double update(double r, double y, double dt, bool external_saturation = false);
@@ -61,10 +59,10 @@ class Pid {
   /// Sets the I term (output units), e.g. to linearise about a trimmed state.
   void set_integral(double i) { integral_ = i; }
 
-  double integral() const { return integral_; }          ///< the I term, output units
-  double p_term() const { return p_term_; }              ///< last P term
-  double d_term() const { return d_term_; }              ///< last D term
-  bool saturated() const { return output_saturated_; }   ///< last output hit the clamp
+  double integral() const { return integral_; }         ///< the I term, output units
+  double p_term() const { return p_term_; }             ///< last P term
+  double d_term() const { return d_term_; }             ///< last D term
+  bool saturated() const { return output_saturated_; }  ///< last output hit the clamp
 
  private:
   double finish(double e, double d, double dt, bool external_saturation);
@@ -72,16 +70,16 @@ class Pid {
   double filtered_derivative(double raw, double dt);
 
   // gains and limits
-  PidGains gains_;          ///< Kp, Ki, Kd
-  PidLimits limits_;        ///< output and integral bounds
-  double tau_d_ = 0.0;      ///< D-term low-pass time constant, s (0: none)
+  PidGains gains_;           ///< Kp, Ki, Kd
+  PidLimits limits_;         ///< output and integral bounds
+  double tau_d_ = 0.0;       ///< D-term low-pass time constant, s (0: none)
   bool anti_windup_ = true;  ///< conditional integration on/off
   // state
-  double integral_ = 0.0;     ///< Ki * integral of e, output units
-  double d_filtered_ = 0.0;   ///< low-passed derivative signal
-  double prev_y_ = 0.0;       ///< last measurement, for the finite-difference derivative
-  bool has_prev_ = false;     ///< prev_y_ valid
-  bool has_d_ = false;        ///< d_filtered_ valid (a derivative has been seen)
+  double integral_ = 0.0;    ///< Ki * integral of e, output units
+  double d_filtered_ = 0.0;  ///< low-passed derivative signal
+  double prev_y_ = 0.0;      ///< last measurement, for the finite-difference derivative
+  bool has_prev_ = false;    ///< prev_y_ valid
+  bool has_d_ = false;       ///< d_filtered_ valid (a derivative has been seen)
   // last outputs, for inspection and telemetry
   double p_term_ = 0.0;
   double d_term_ = 0.0;

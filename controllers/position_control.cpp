@@ -7,10 +7,7 @@
 
 namespace dronesim::ctrl {
 
-PositionController::PositionController(const VehicleParams& vehicle, const PositionGains& gains)
-    : vehicle_(vehicle) {
-  set_gains(gains);
-}
+PositionController::PositionController(const VehicleParams& vehicle, const PositionGains& gains) : vehicle_(vehicle) { set_gains(gains); }
 
 void PositionController::set_gains(const PositionGains& gains) {
   gains_ = gains;
@@ -70,8 +67,8 @@ AttitudeTarget PositionController::update(const State& x, const Setpoint& sp, do
   horizontal_limited_ = limit.horizontal_limited;
   out.R_d = attitude_from_force(out.f_W, sp.yaw, gains_.tilt_limit, min_vertical);
   // Body rates that the jerk asks for (differential flatness: controllers/flatness.hpp).
-  out.w_d = flat_body_rates(out.R_d, out.f_W.dot(out.R_d.col(2)), vehicle_.mass, sp.j_W, sp.yaw_rate,
-                            1e-3 * vehicle_.mass * vehicle_.gravity);
+  out.w_d =
+      flat_body_rates(out.R_d, out.f_W.dot(out.R_d.col(2)), vehicle_.mass, sp.j_W, sp.yaw_rate, 1e-3 * vehicle_.mass * vehicle_.gravity);
   return out;
 }
 
@@ -121,9 +118,7 @@ void PositionController::reset() {
   horizontal_limited_ = false;
 }
 
-Eigen::Vector3d PositionController::integral() const {
-  return {axis_[0].integral(), axis_[1].integral(), axis_[2].integral()};
-}
+Eigen::Vector3d PositionController::integral() const { return {axis_[0].integral(), axis_[1].integral(), axis_[2].integral()}; }
 
 void PositionController::set_integral(const Eigen::Vector3d& i) {
   for (int k = 0; k < 3; ++k) axis_[k].set_integral(i[k]);

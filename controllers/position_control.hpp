@@ -24,9 +24,9 @@ struct PositionGains {
   /// The integrators see the position error shortened to this length, m (axis i its share
   /// i_zone |e_i| / |e|; an error along one axis is clamped to +-i_zone): see Pid's i_zone.
   double i_zone = std::numeric_limits<double>::infinity();
-  double tilt_limit = 0.6;            ///< max angle between b3_d and e3, rad
-  double d_filter_tau = 0.0;          ///< velocity-error low-pass time constant, s
-  bool anti_windup = true;            ///< conditional integration (off only for the windup lesson)
+  double tilt_limit = 0.6;    ///< max angle between b3_d and e3, rad
+  double d_filter_tau = 0.0;  ///< velocity-error low-pass time constant, s
+  bool anti_windup = true;    ///< conditional integration (off only for the windup lesson)
   /// The position error fed to the PID is capped at this length (m; infinite: no cap), as PX4's
   /// MPC_XY_ERR_MAX: far from the setpoint the drone flies at the speed K_p e_max / K_d instead of
   /// saturating its rotors and climbing faster than gravity can brake.
@@ -47,8 +47,8 @@ struct PositionGains {
 struct AttitudeTarget {
   Eigen::Matrix3d R_d = Eigen::Matrix3d::Identity();  ///< desired attitude R_WB_d
   Eigen::Vector3d f_W = Eigen::Vector3d::Zero();      ///< force to produce, N, world frame (after the limits)
-  bool horizontal_limited = false;  ///< the tilt or thrust limit cut the horizontal force
-  bool vertical_limited = false;    ///< even the vertical force asked for exceeds the thrust limit
+  bool horizontal_limited = false;                    ///< the tilt or thrust limit cut the horizontal force
+  bool vertical_limited = false;                      ///< even the vertical force asked for exceeds the thrust limit
   Eigen::Vector3d w_d = Eigen::Vector3d::Zero();      ///< desired body rate (yaw-rate feed-forward), rad/s
 };
 
@@ -80,9 +80,9 @@ class PositionController {
   /// error's length `distance` (= |error|); `distance` itself when there is no plan.
   double brake_limited_error(const Eigen::Vector3d& error, double distance) const;
 
-  VehicleParams vehicle_;       ///< mass, gravity, thrust limit
-  PositionGains gains_;         ///< per-axis gains and limits
-  std::array<Pid, 3> axis_{};   ///< x, y, z force PIDs (output: force correction, N)
+  VehicleParams vehicle_;            ///< mass, gravity, thrust limit
+  PositionGains gains_;              ///< per-axis gains and limits
+  std::array<Pid, 3> axis_{};        ///< x, y, z force PIDs (output: force correction, N)
   bool horizontal_limited_ = false;  ///< the last step's horizontal force was cut (anti-windup for x, y)
 };
 

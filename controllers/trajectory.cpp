@@ -120,15 +120,13 @@ std::unique_ptr<Trajectory> make_line(const Eigen::Vector3d& from, const Eigen::
   return std::make_unique<Line>(from, to, duration);
 }
 
-std::unique_ptr<Trajectory> make_circle(const Eigen::Vector3d& center, double radius, double period, double phase,
-                                        double climb) {
+std::unique_ptr<Trajectory> make_circle(const Eigen::Vector3d& center, double radius, double period, double phase, double climb) {
   // (r cos th, r sin th): sin shifted by pi/2 in x.
   std::vector<Harmonic::Term> terms{{Eigen::Vector3d(radius, 0, 0), 1.0, M_PI / 2}, {Eigen::Vector3d(0, radius, 0), 1.0, 0.0}};
   return std::make_unique<Harmonic>(center, std::move(terms), period, phase, Eigen::Vector3d(0, 0, climb));
 }
 
-std::unique_ptr<Trajectory> make_lissajous(const Eigen::Vector3d& center, const Eigen::Vector3d& amplitude,
-                                           double period, double phase) {
+std::unique_ptr<Trajectory> make_lissajous(const Eigen::Vector3d& center, const Eigen::Vector3d& amplitude, double period, double phase) {
   std::vector<Harmonic::Term> terms{{Eigen::Vector3d(amplitude.x(), 0, amplitude.z()), 1.0, 0.0},
                                     {Eigen::Vector3d(0, amplitude.y(), 0), 2.0, 0.0}};
   return std::make_unique<Harmonic>(center, std::move(terms), period, phase, Eigen::Vector3d::Zero());

@@ -45,14 +45,11 @@ class Trajectory {
 
 std::unique_ptr<Trajectory> make_hold(const Eigen::Vector3d& p);
 std::unique_ptr<Trajectory> make_line(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double duration);
-std::unique_ptr<Trajectory> make_circle(const Eigen::Vector3d& center, double radius, double period, double phase,
-                                        double climb = 0.0);
-std::unique_ptr<Trajectory> make_lissajous(const Eigen::Vector3d& center, const Eigen::Vector3d& amplitude,
-                                           double period, double phase);
+std::unique_ptr<Trajectory> make_circle(const Eigen::Vector3d& center, double radius, double period, double phase, double climb = 0.0);
+std::unique_ptr<Trajectory> make_lissajous(const Eigen::Vector3d& center, const Eigen::Vector3d& amplitude, double period, double phase);
 /// Waypoints at strictly increasing times (times[0] = 0); order 3 = minimum jerk, 4 = minimum snap.
 /// Returns null when the system is singular (it is not for distinct increasing times).
-std::unique_ptr<Trajectory> make_path(const std::vector<Eigen::Vector3d>& waypoints, const std::vector<double>& times,
-                                      int order);
+std::unique_ptr<Trajectory> make_path(const std::vector<Eigen::Vector3d>& waypoints, const std::vector<double>& times, int order);
 
 /// A trajectory started at t0 and, if `loop`, repeated (each pass shifted by advance_per_pass());
 /// before t0 it holds its first point, after one pass (no loop) its last, at rest: a circle

@@ -40,12 +40,12 @@ inline constexpr double kDefaultGravity = 9.81;
 
 /// The parameters of the vehicle that a controller may use (a subset of the drone model).
 struct VehicleParams {
-  double mass = 1.0;                                      ///< kg
-  Eigen::Matrix3d J = Eigen::Matrix3d::Identity() * 0.01;  ///< inertia about the COM, body frame, kg*m^2
-  double gravity = kDefaultGravity;                       ///< m/s^2, acts along -z_W
+  double mass = 1.0;                                            ///< kg
+  Eigen::Matrix3d J = Eigen::Matrix3d::Identity() * 0.01;       ///< inertia about the COM, body frame, kg*m^2
+  double gravity = kDefaultGravity;                             ///< m/s^2, acts along -z_W
   double max_thrust = std::numeric_limits<double>::infinity();  ///< N, sum of all rotors at full speed
-  Eigen::Vector3d drag = Eigen::Vector3d::Zero();  ///< linear drag at hover, body axes, N/(m/s)
-  double motor_tau = 0.0;  ///< first-order lag from commanded to produced wrench, s (0: none)
+  Eigen::Vector3d drag = Eigen::Vector3d::Zero();               ///< linear drag at hover, body axes, N/(m/s)
+  double motor_tau = 0.0;                                       ///< first-order lag from commanded to produced wrench, s (0: none)
 };
 
 }  // namespace dronesim::ctrl

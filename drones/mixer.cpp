@@ -6,8 +6,8 @@
 
 namespace dronesim {
 
-Mixer::Mixer(const Eigen::Matrix<double, 3, 4>& positions_B, const Eigen::Vector4d& spins, double c_f, double c_d,
-             double w_min, double w_max)
+Mixer::Mixer(const Eigen::Matrix<double, 3, 4>& positions_B, const Eigen::Vector4d& spins, double c_f, double c_d, double w_min,
+             double w_max)
     : u_min_(w_min * std::abs(w_min)), u_max_(w_max * std::abs(w_max)) {
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector3d r = positions_B.col(i);

@@ -30,11 +30,10 @@ class Mixer {
  public:
   Mixer() = default;
   /// positions_B: rotor positions (columns, m); spins: +1 or -1; speed limits in rad/s (w_min >= 0).
-  Mixer(const Eigen::Matrix<double, 3, 4>& positions_B, const Eigen::Vector4d& spins, double c_f, double c_d,
-        double w_min, double w_max);
+  Mixer(const Eigen::Matrix<double, 3, 4>& positions_B, const Eigen::Vector4d& spins, double c_f, double c_d, double w_min, double w_max);
 
-  const Eigen::Matrix4d& matrix() const { return F_; }         ///< Fbar
-  const Eigen::Matrix4d& inverse() const { return F_inv_; }    ///< Fbar^-1
+  const Eigen::Matrix4d& matrix() const { return F_; }       ///< Fbar
+  const Eigen::Matrix4d& inverse() const { return F_inv_; }  ///< Fbar^-1
 
   /// Wrench [f (N), tau_B (N*m)] to rotor speed commands, with the saturation policy above.
   Allocation allocate(const Eigen::Vector4d& wrench) const;
@@ -45,11 +44,11 @@ class Mixer {
  private:
   bool thrust_window(const Eigen::Vector4d& u, double& lo, double& hi) const;
 
-  Eigen::Matrix4d F_ = Eigen::Matrix4d::Identity();      ///< Fbar
-  Eigen::Matrix4d F_inv_ = Eigen::Matrix4d::Identity();  ///< Fbar^-1
-  Eigen::Vector4d thrust_dir_ = Eigen::Vector4d::Ones(); ///< Fbar^-1 e1: u per newton of thrust
-  double u_min_ = 0.0;                                   ///< w_min |w_min|
-  double u_max_ = 0.0;                                   ///< w_max |w_max|
+  Eigen::Matrix4d F_ = Eigen::Matrix4d::Identity();       ///< Fbar
+  Eigen::Matrix4d F_inv_ = Eigen::Matrix4d::Identity();   ///< Fbar^-1
+  Eigen::Vector4d thrust_dir_ = Eigen::Vector4d::Ones();  ///< Fbar^-1 e1: u per newton of thrust
+  double u_min_ = 0.0;                                    ///< w_min |w_min|
+  double u_max_ = 0.0;                                    ///< w_max |w_max|
 };
 
 }  // namespace dronesim

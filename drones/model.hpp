@@ -14,28 +14,27 @@
 
 namespace dronesim {
 
-
 struct QuadrotorModel {
-  std::string name;                                        ///< e.g. "seed_quad"
-  std::string file;                                        ///< file it was read from
-  double mass = 1.0;                                       ///< kg
-  Eigen::Vector3d inertia = Eigen::Vector3d(0.01, 0.01, 0.018);  ///< principal moments Ixx, Iyy, Izz, kg*m^2
+  std::string name;                                                                   ///< e.g. "seed_quad"
+  std::string file;                                                                   ///< file it was read from
+  double mass = 1.0;                                                                  ///< kg
+  Eigen::Vector3d inertia = Eigen::Vector3d(0.01, 0.01, 0.018);                       ///< principal moments Ixx, Iyy, Izz, kg*m^2
   Eigen::Matrix<double, 3, 4> rotor_positions = Eigen::Matrix<double, 3, 4>::Zero();  ///< body frame, m
-  Eigen::Vector4d spins = Eigen::Vector4d(-1, 1, -1, 1);   ///< reaction-torque sign s_i per rotor
-  double c_f = 1e-5;                                       ///< thrust coefficient, N/(rad/s)^2
-  double c_d = 1e-6;                                       ///< reaction-torque coefficient, N*m/(rad/s)^2
-  double motor_tau = 0.02;                                 ///< first-order motor time constant, s
-  double w_min = 0.0;                                      ///< rotor speed lower limit, rad/s
-  double w_max = 1000.0;                                   ///< rotor speed upper limit, rad/s
-  Eigen::Vector3d drag_linear = Eigen::Vector3d::Zero();   ///< body-axis drag, N/(m/s)
-  Eigen::Vector3d drag_rotor = Eigen::Vector3d::Zero();    ///< rotor-induced drag, N/((rad/s)*(m/s)), times sum |w_i|
+  Eigen::Vector4d spins = Eigen::Vector4d(-1, 1, -1, 1);                              ///< reaction-torque sign s_i per rotor
+  double c_f = 1e-5;                                                                  ///< thrust coefficient, N/(rad/s)^2
+  double c_d = 1e-6;                                                                  ///< reaction-torque coefficient, N*m/(rad/s)^2
+  double motor_tau = 0.02;                                                            ///< first-order motor time constant, s
+  double w_min = 0.0;                                                                 ///< rotor speed lower limit, rad/s
+  double w_max = 1000.0;                                                              ///< rotor speed upper limit, rad/s
+  Eigen::Vector3d drag_linear = Eigen::Vector3d::Zero();                              ///< body-axis drag, N/(m/s)
+  Eigen::Vector3d drag_rotor = Eigen::Vector3d::Zero();                      ///< rotor-induced drag, N/((rad/s)*(m/s)), times sum |w_i|
   Eigen::Vector3d collision_half_extents = Eigen::Vector3d(0.3, 0.3, 0.05);  ///< box, m
-  double prop_radius = 0.1;                                ///< m: rendering, and ground effect
-  double rotor_inertia = 0.0;                              ///< J_r of one rotor + propeller about its axis, kg*m^2
-  bool ground_effect = false;                              ///< thrust gain near the ground (default: on when the file gives prop_radius)
-  ctrl::ControllerConfig controller;                       ///< default controller and gains
+  double prop_radius = 0.1;                                                  ///< m: rendering, and ground effect
+  double rotor_inertia = 0.0;                                                ///< J_r of one rotor + propeller about its axis, kg*m^2
+  bool ground_effect = false;         ///< thrust gain near the ground (default: on when the file gives prop_radius)
+  ctrl::ControllerConfig controller;  ///< default controller and gains
 
-  double arm_length() const;   ///< mean distance of the rotors from the COM in the xy plane, m
+  double arm_length() const;  ///< mean distance of the rotors from the COM in the xy plane, m
   double max_thrust() const { return 4.0 * c_f * w_max * w_max; }
   double hover_speed(double gravity = ctrl::kDefaultGravity) const;  ///< rotor speed when each rotor carries m g / 4, rad/s
   Mixer mixer() const { return Mixer(rotor_positions, spins, c_f, c_d, w_min, w_max); }

@@ -97,23 +97,23 @@ class Quadrotor {
   const Eigen::Vector4d& rotor_angles() const { return angles_; }
 
  private:
-  const QuadrotorModel* model_;                   ///< parameters (owned by the scene)
-  const Mixer* mixer_;                            ///< allocation for this airframe (shared)
-  std::unique_ptr<btRigidBody> body_;             ///< the rigid body
-  Eigen::Vector4d w_ = Eigen::Vector4d::Zero();   ///< rotor speeds, rad/s
-  Eigen::Vector4d w_cmd_ = Eigen::Vector4d::Zero();  ///< commanded rotor speeds, rad/s
+  const QuadrotorModel* model_;                              ///< parameters (owned by the scene)
+  const Mixer* mixer_;                                       ///< allocation for this airframe (shared)
+  std::unique_ptr<btRigidBody> body_;                        ///< the rigid body
+  Eigen::Vector4d w_ = Eigen::Vector4d::Zero();              ///< rotor speeds, rad/s
+  Eigen::Vector4d w_cmd_ = Eigen::Vector4d::Zero();          ///< commanded rotor speeds, rad/s
   Eigen::Vector4d thrust_factor_ = Eigen::Vector4d::Ones();  ///< per rotor, faults
   Eigen::Vector4d stuck_ = Eigen::Vector4d::Constant(-1.0);  ///< stuck speed per rotor (-1: none)
-  Eigen::Vector4d w_mean_ = Eigen::Vector4d::Zero();  ///< mean speeds over the last step, rad/s
-  Eigen::Vector4d w_dot_ = Eigen::Vector4d::Zero();   ///< (w_end - w_start) / dt over the last step, rad/s^2
-  double motor_alpha_ = 1.0;                      ///< 1 - exp(-dt/tau)
-  double motor_mean_ = 0.0;                       ///< (tau/dt)(1 - exp(-dt/tau)): weight of w_0 - w_c in the mean
+  Eigen::Vector4d w_mean_ = Eigen::Vector4d::Zero();         ///< mean speeds over the last step, rad/s
+  Eigen::Vector4d w_dot_ = Eigen::Vector4d::Zero();          ///< (w_end - w_start) / dt over the last step, rad/s^2
+  double motor_alpha_ = 1.0;                                 ///< 1 - exp(-dt/tau)
+  double motor_mean_ = 0.0;                                  ///< (tau/dt)(1 - exp(-dt/tau)): weight of w_0 - w_c in the mean
   bool ground_effect_ = false;
   Eigen::Quaterniond q_ref_ = Eigen::Quaterniond::Identity();  ///< hemisphere reference for state()
-  double dt_ = 0.0;                               ///< physics step, s
-  Eigen::Vector4d angles_ = Eigen::Vector4d::Zero();  ///< propeller angles, rad
-  btVector3 last_w_B_{0.0, 0.0, 0.0};             ///< body rate at the last step's start (gyroscopic term)
-  bool has_last_w_B_ = false;                     ///< last_w_B_ is valid
+  double dt_ = 0.0;                                            ///< physics step, s
+  Eigen::Vector4d angles_ = Eigen::Vector4d::Zero();           ///< propeller angles, rad
+  btVector3 last_w_B_{0.0, 0.0, 0.0};                          ///< body rate at the last step's start (gyroscopic term)
+  bool has_last_w_B_ = false;                                  ///< last_w_B_ is valid
 };
 
 }  // namespace dronesim

@@ -154,14 +154,14 @@ json analyze_model(const std::string& path, const AnalyzeOptions& opt) {
   json j;
   j["kind"] = "quadrotor";
   j["model"] = q.name;
-  j["hover"] = {{"thrust_N", veh.mass * veh.gravity}, {"rotor_speed_rad_s", q.hover_speed()},
+  j["hover"] = {{"thrust_N", veh.mass * veh.gravity},
+                {"rotor_speed_rad_s", q.hover_speed()},
                 {"rotor_speed_rpm", q.hover_speed() * 60.0 / (2.0 * M_PI)}};
-  j["linearization"] = {
-      {"state", {"x", "y", "z", "vx", "vy", "vz", "phi_x", "phi_y", "phi_z", "wx", "wy", "wz"}},
-      {"input", {"f - m g", "tau_x", "tau_y", "tau_z"}},
-      {"note", "rigid body at hover with the model's drag; input is the wrench (motor lag left out)"},
-      {"A", matrix_json(lin.A)},
-      {"B", matrix_json(lin.B)}};
+  j["linearization"] = {{"state", {"x", "y", "z", "vx", "vy", "vz", "phi_x", "phi_y", "phi_z", "wx", "wy", "wz"}},
+                        {"input", {"f - m g", "tau_x", "tau_y", "tau_z"}},
+                        {"note", "rigid body at hover with the model's drag; input is the wrench (motor lag left out)"},
+                        {"A", matrix_json(lin.A)},
+                        {"B", matrix_json(lin.B)}};
   j["open_loop"] = eigen_json(lin.A);
   ctrl::LqrSettings s = q.controller.lqr;
   if (opt.q) s.q = *opt.q;
@@ -169,10 +169,10 @@ json analyze_model(const std::string& path, const AnalyzeOptions& opt) {
   // The same design the `lqr` controller flies: the rigid body plus the motor lag.
   const ctrl::LqrDesign design = ctrl::design_hover_lqr(veh, s);
   j["lqr"] = lqr_json(design.A, design.B, design.Q, design.R);
-  j["lqr"]["note"] = design.motor_states
-                         ? "design model: the 12 rigid-body states plus the 4 produced-wrench states of the motor lag "
-                           "(tau = " + std::to_string(veh.motor_tau) + " s); K is 4 x 16, its first 12 columns act on x"
-                         : "design model: the 12 rigid-body states";
+  j["lqr"]["note"] = design.motor_states ? "design model: the 12 rigid-body states plus the 4 produced-wrench states of the motor lag "
+                                           "(tau = " +
+                                               std::to_string(veh.motor_tau) + " s); K is 4 x 16, its first 12 columns act on x"
+                                         : "design model: the 12 rigid-body states";
   ctrl::ControllerConfig c = q.controller;
   j["cascaded"] = eigen_json(ctrl::cascaded_closed_loop(c, veh));
   j["cascaded"]["note"] =
@@ -230,11 +230,10 @@ std::string format_analysis(const json& j) {
   std::ostringstream o;
   if (j["kind"] == "quadrotor") {
     o << "model: " << j["model"].get<std::string>() << "\n";
-    o << "hover: thrust " << j["hover"]["thrust_N"].get<double>() << " N, rotor speed "
-      << j["hover"]["rotor_speed_rad_s"].get<double>() << " rad/s (" << j["hover"]["rotor_speed_rpm"].get<double>()
-      << " rpm)\n";
-    o << "linearisation at hover: x = [p, v, phi, w_B] (12), u = [f - m g, tau] (4); "
-      << j["linearization"]["note"].get<std::string>() << "\n";
+    o << "hover: thrust " << j["hover"]["thrust_N"].get<double>() << " N, rotor speed " << j["hover"]["rotor_speed_rad_s"].get<double>()
+      << " rad/s (" << j["hover"]["rotor_speed_rpm"].get<double>() << " rpm)\n";
+    o << "linearisation at hover: x = [p, v, phi, w_B] (12), u = [f - m g, tau] (4); " << j["linearization"]["note"].get<std::string>()
+      << "\n";
     put_eigen(o, "open-loop eigenvalues", j["open_loop"]);
   } else {
     o << "system: " << j["name"].get<std::string>() << "\n";
@@ -246,8 +245,7 @@ std::string format_analysis(const json& j) {
     const json& l = j["lqr"];
     o << "LQR: " << (l["solved"].get<bool>() ? "solved" : "FAILED") << ", CARE residual " << l["residual"].get<double>();
     if (l.contains("P_min_eigenvalue")) {
-      o << ", P symmetric " << (l["P_symmetric"].get<bool>() ? "yes" : "no") << ", min eig(P) "
-        << l["P_min_eigenvalue"].get<double>();
+      o << ", P symmetric " << (l["P_symmetric"].get<bool>() ? "yes" : "no") << ", min eig(P) " << l["P_min_eigenvalue"].get<double>();
     }
     o << "\n";
     if (l.contains("note")) o << "  (" << l["note"].get<std::string>() << ")\n";
@@ -266,7 +264,8 @@ std::string format_analysis(const json& j) {
       put_matrix(o, "gain K", g["K"]);
       put_eigen(o, "  closed-loop eigenvalues", g["closed_loop"]);
       if (g.contains("cost_from_x0")) {
-        o << "  cost J = x0' P_K x0 = " << (g["cost_from_x0"].is_null() ? std::string("inf") : std::to_string(g["cost_from_x0"].get<double>())) << "\n";
+        o << "  cost J = x0' P_K x0 = "
+          << (g["cost_from_x0"].is_null() ? std::string("inf") : std::to_string(g["cost_from_x0"].get<double>())) << "\n";
       }
     }
   }

@@ -39,12 +39,9 @@ void Downwash::forces(const std::vector<WakeSource>& drones, std::vector<Eigen::
   }
   order_.resize(n);
   std::iota(order_.begin(), order_.end(), std::size_t{0});
-  std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
-    return keys_[a] != keys_[b] ? keys_[a] < keys_[b] : a < b;
-  });
+  std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return keys_[a] != keys_[b] ? keys_[a] < keys_[b] : a < b; });
   const auto run_of = [&](long long key) {
-    const auto lo = std::lower_bound(order_.begin(), order_.end(), key,
-                                     [&](std::size_t i, long long k) { return keys_[i] < k; });
+    const auto lo = std::lower_bound(order_.begin(), order_.end(), key, [&](std::size_t i, long long k) { return keys_[i] < k; });
     auto hi = lo;
     while (hi != order_.end() && keys_[*hi] == key) ++hi;
     return std::make_pair(lo, hi);

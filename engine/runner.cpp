@@ -11,8 +11,8 @@ namespace {
 void draw_progress(double frac, double rtf) {
   const int width = 40;
   const int filled = static_cast<int>(frac * width);
-  std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %.1fx real time", filled, "########################################",
-               width - filled, "", static_cast<int>(frac * 100.0), rtf);
+  std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %.1fx real time", filled, "########################################", width - filled, "",
+               static_cast<int>(frac * 100.0), rtf);
   std::fflush(stderr);
 }
 
@@ -53,8 +53,8 @@ void check_budget(const Scene& scene, const RunCost& cost, const RunBudget& budg
     throw InputError(scene.file, scene.drones_line, scene.drones_col, "drones", what + " " + why);
   };
   if (cost.work > budget.max_work) {
-    refuse("is " + figure(cost.work) + " drone-ticks (about " + wall_time(cost.work * 0.5e-6) +
-           " at 0.5 us each), over the limit of " + figure(budget.max_work) + "; raise it with --max-work");
+    refuse("is " + figure(cost.work) + " drone-ticks (about " + wall_time(cost.work * 0.5e-6) + " at 0.5 us each), over the limit of " +
+           figure(budget.max_work) + "; raise it with --max-work");
   }
   if (cost.memory > budget.max_memory) {
     refuse("needs about " + gigabytes(cost.memory) + " of memory, over the limit of " + gigabytes(budget.max_memory) +

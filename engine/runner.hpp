@@ -12,15 +12,15 @@
 namespace dronesim {
 
 struct RunOptions {
-  std::optional<double> duration;       ///< overrides the scene's, s
-  std::optional<std::uint64_t> seed;    ///< overrides the scene's
-  std::string out_dir;                  ///< where telemetry.csv and summary.json go ("" = none)
-  bool progress = false;                ///< progress bar on stderr
-  FrameSink* frames = nullptr;          ///< rendered frames, if any
-  double fps = 30.0;                    ///< frame rate for `frames`, Hz
+  std::optional<double> duration;     ///< overrides the scene's, s
+  std::optional<std::uint64_t> seed;  ///< overrides the scene's
+  std::string out_dir;                ///< where telemetry.csv and summary.json go ("" = none)
+  bool progress = false;              ///< progress bar on stderr
+  FrameSink* frames = nullptr;        ///< rendered frames, if any
+  double fps = 30.0;                  ///< frame rate for `frames`, Hz
   /// Called once the session exists, before the first tick: attach scripted input, replays, overlays.
   std::function<void(Session&)> on_start;
-  std::optional<long> end_tick;         ///< stop at this session tick instead (replays)
+  std::optional<long> end_tick;  ///< stop at this session tick instead (replays)
   /// Polled at every tick boundary: when it turns true the run stops there and writes complete
   /// files up to that time, with "interrupted": true in summary.json (SIGINT, SIGTERM).
   std::function<bool()> interrupted;
@@ -29,7 +29,7 @@ struct RunOptions {
 /// What a run may cost before it starts. A run over any limit is refused with the figures
 /// (InputError at the scene's `drones` key); each limit has a flag that raises it.
 struct RunBudget {
-  double max_work = 1e10;          ///< drone-ticks (--max-work); ~1.5 h on one 2 GHz core
+  double max_work = 1e10;                   ///< drone-ticks (--max-work); ~1.5 h on one 2 GHz core
   double max_memory = 4.0 * (1ull << 30);   ///< bytes of resident memory (--max-memory)
   double max_output = 10.0 * (1ull << 30);  ///< bytes of telemetry.csv (--max-output)
 };

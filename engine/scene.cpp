@@ -14,7 +14,6 @@
 #include "engine/swarm.hpp"
 #include "engine/tunable.hpp"
 
-
 namespace dronesim {
 namespace fs = std::filesystem;
 
@@ -83,8 +82,7 @@ Eigen::Quaterniond read_attitude(const YamlMap& d) {
     return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
   }
   const Eigen::Vector3d rpy = d.vec3("rpy", Eigen::Vector3d::Zero());
-  return Eigen::Quaterniond(Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+  return Eigen::Quaterniond(Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
                             Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()));
 }
 
@@ -189,8 +187,7 @@ TrajectoryDesc read_trajectory(const YamlMap& t, const Eigen::Vector3d& origin, 
   } else if (type == "circle" || type == "helix") {
     const double r = t.positive("radius");
     const double T = period();
-    d.shape = ctrl::make_circle(t.vec3("center", origin), r, T, t.number("phase", 0.0),
-                                type == "helix" ? t.number("climb") : 0.0);
+    d.shape = ctrl::make_circle(t.vec3("center", origin), r, T, t.number("phase", 0.0), type == "helix" ? t.number("climb") : 0.0);
   } else if (type == "lissajous" || type == "figure8") {
     const Eigen::Vector3d amp = t.vec3("amplitude");
     const double T = period();
@@ -271,8 +268,8 @@ struct SharedParts {
   std::vector<std::pair<const QuadrotorModel*, ctrl::LqrSettings>> design_keys;
 };
 
-std::shared_ptr<const ctrl::LqrDesign> hover_design(SharedParts& parts, const QuadrotorModel& model,
-                                                    const ctrl::LqrSettings& lqr, double gravity) {
+std::shared_ptr<const ctrl::LqrDesign> hover_design(SharedParts& parts, const QuadrotorModel& model, const ctrl::LqrSettings& lqr,
+                                                    double gravity) {
   for (std::size_t k = 0; k < parts.designs.size(); ++k) {
     const auto& [m, settings] = parts.design_keys[k];
     if (m == &model && settings.q == lqr.q && settings.r == lqr.r && settings.gain_scale == lqr.gain_scale) return parts.designs[k];
@@ -300,8 +297,7 @@ DroneDesc read_drone(const YamlMap& d, std::size_t i, const std::string& path, c
   }
   dd.model = it->second;
   if (dd.model->max_thrust() <= dd.model->mass * s.world.gravity) {
-    d.fail("model", "its rotors cannot lift it at full speed in this world's gravity (" +
-                        ctrl::format_number(s.world.gravity) + " m/s^2)");
+    d.fail("model", "its rotors cannot lift it at full speed in this world's gravity (" + ctrl::format_number(s.world.gravity) + " m/s^2)");
   }
 
   dd.init.p_W = d.vec3("position");
@@ -414,9 +410,9 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
       int index = -1;
       try {
         index = kv.first.as<int>();
-      } catch (const YAML::Exception&) {
-      }
-      if (index < 0 || index >= count) g.fail_at(kv.first, g.field("overrides"), "'" + kv.first.Scalar() + "' is not a drone index from 0 to count - 1");
+      } catch (const YAML::Exception&) {}
+      if (index < 0 || index >= count)
+        g.fail_at(kv.first, g.field("overrides"), "'" + kv.first.Scalar() + "' is not a drone index from 0 to count - 1");
       if (!kv.second.IsMap()) g.fail_at(kv.second, g.field("overrides"), "expected drone keys");
       overrides[index] = kv.second;
     }
@@ -479,8 +475,7 @@ struct FormationState {
 
 /// `formation`: a group takes a new layout (engine/swarm.hpp's formation_change), bounded in
 /// group size and in the scene's total assignment work.
-void read_formation_event(const YamlMap& e, Scene& s, double t, long tick, std::map<std::string, FormationState>& state,
-                          double& work) {
+void read_formation_event(const YamlMap& e, Scene& s, double t, long tick, std::map<std::string, FormationState>& state, double& work) {
   const std::string gname = e.string("group");
   const GroupDesc* group = nullptr;
   for (const GroupDesc& gd : s.groups) {
@@ -560,12 +555,12 @@ void read_drone_event(const YamlMap& e, Scene& s, double t, long tick) {
       ev.target = e.vec3("target");
       if (group) ev.target += s.drones[static_cast<std::size_t>(who)].init.p_W - group->center;
       if (e.has("yaw")) ev.yaw = e.number("yaw");
-  }
-  // Keys of scripted input do not belong here.
-  for (const char* k : {"shift"}) {
-    if (e.has(k)) e.fail(k, "does not belong to a push or target event");
-  }
-  s.events.push_back(ev);
+    }
+    // Keys of scripted input do not belong here.
+    for (const char* k : {"shift"}) {
+      if (e.has(k)) e.fail(k, "does not belong to a push or target event");
+    }
+    s.events.push_back(ev);
   }
 }
 
@@ -649,7 +644,8 @@ Scene load_scene(const YAML::Node& root, const std::string& path) {
     s.drones.push_back(read_drone(YamlMap(drones[i], path, field), i, path, s, parts, names));
     sources.push_back({drones[i]["position"].Mark(), field + ".position"});
   }
-  for (std::size_t g = 0; groups && g < groups.size(); ++g) read_group(YamlMap(groups[g], path, "groups[" + std::to_string(g) + "]"), path, s, parts, names, sources);
+  for (std::size_t g = 0; groups && g < groups.size(); ++g)
+    read_group(YamlMap(groups[g], path, "groups[" + std::to_string(g) + "]"), path, s, parts, names, sources);
   if (s.drones.size() > kMaxDrones) top.fail(groups ? "groups" : "drones", "more than 1e6 drones");
   check_overlaps(s, sources, path);
 

@@ -23,18 +23,18 @@ namespace dronesim {
 
 struct WindDesc {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< steady wind, m/s, world frame
-  double turbulence = 0.0;            ///< std. dev. of the gust component per axis, m/s (0: none)
-  double turbulence_tau = 1.0;        ///< correlation time of the gusts (Ornstein-Uhlenbeck), s
+  double turbulence = 0.0;                             ///< std. dev. of the gust component per axis, m/s (0: none)
+  double turbulence_tau = 1.0;                         ///< correlation time of the gusts (Ornstein-Uhlenbeck), s
 };
 
 struct WorldDesc {
-  double physics_hz = 1000.0;  ///< fixed physics rate, Hz
+  double physics_hz = 1000.0;              ///< fixed physics rate, Hz
   double gravity = ctrl::kDefaultGravity;  ///< m/s^2 along -z
-  bool ground = true;          ///< static ground plane at z = 0
+  bool ground = true;                      ///< static ground plane at z = 0
   WindDesc wind;
-  double log_hz = 100.0;       ///< telemetry rate, Hz (an integer divisor of physics_hz)
-  double crash_speed = 3.0;    ///< ground impact speed above which a drone counts as crashed, m/s
-  DownwashDesc downwash;       ///< wakes of drones above (off by default)
+  double log_hz = 100.0;     ///< telemetry rate, Hz (an integer divisor of physics_hz)
+  double crash_speed = 3.0;  ///< ground impact speed above which a drone counts as crashed, m/s
+  DownwashDesc downwash;     ///< wakes of drones above (off by default)
 };
 
 /// A trajectory to fly (scenes/README.md "Trajectories"): its shape, when it starts, whether it
@@ -42,7 +42,7 @@ struct WorldDesc {
 /// position is followed).
 struct TrajectoryDesc {
   std::shared_ptr<const ctrl::Trajectory> shape;
-  double start = 0.0;       ///< s of world time
+  double start = 0.0;  ///< s of world time
   bool loop = false;
   bool feedforward = true;
   double ramp = 0.0;          ///< s: eased in from rest over this long (ctrl::TimedTrajectory)
@@ -54,21 +54,21 @@ struct DroneDesc {
   std::shared_ptr<const QuadrotorModel> model;  ///< shared by all drones of one model
   InitialState init;
   ctrl::ControllerConfig controller;
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< initial position setpoint, m
-  double yaw = 0.0;                                  ///< heading setpoint, rad
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();        ///< initial position setpoint, m
+  double yaw = 0.0;                                        ///< heading setpoint, rad
   Eigen::Vector3d color = Eigen::Vector3d(0.9, 0.3, 0.2);  ///< RGB in [0, 1], for rendering
-  bool ground_effect = false;                        ///< thrust gain near the ground (default: the model's)
+  bool ground_effect = false;                              ///< thrust gain near the ground (default: the model's)
   /// LQR drones: the hover design for `controller`, solved once per model and weights by the
   /// loader (which must check it exists) and reused by the World.
   std::shared_ptr<const ctrl::LqrDesign> lqr_design;
-  std::optional<TrajectoryDesc> trajectory;          ///< flown from its start instead of `target`
+  std::optional<TrajectoryDesc> trajectory;  ///< flown from its start instead of `target`
 };
 
 struct EventDesc {
   enum class Kind { push, target, trajectory, wind, fault };
-  double t = 0.0;                 ///< s
-  long tick = 0;                  ///< physics tick at which it fires: round(t * physics_hz)
-  int drone = 0;                  ///< index into Scene::drones
+  double t = 0.0;  ///< s
+  long tick = 0;   ///< physics tick at which it fires: round(t * physics_hz)
+  int drone = 0;   ///< index into Scene::drones
   Kind kind = Kind::push;
   Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< push: world-frame force, N
   double duration = 0.0;                             ///< push: s
@@ -79,11 +79,11 @@ struct EventDesc {
   /// wind: a front (zero: everywhere at once). The new wind reaches a point p once
   /// front_direction . p <= front_from + front_speed (time - t); ahead of it the old steady wind.
   Eigen::Vector3d front_direction = Eigen::Vector3d::Zero();
-  double front_speed = 0.0;                          ///< m/s
-  double front_from = 0.0;                           ///< m, along front_direction, at time t
-  int rotor = 0;                                     ///< fault: which rotor, 0-3
-  double thrust_factor = 0.0;                        ///< fault: share of thrust left, [0, 1]
-  double stuck_speed = -1.0;                         ///< fault: stuck at this speed, rad/s (-1: not stuck)
+  double front_speed = 0.0;    ///< m/s
+  double front_from = 0.0;     ///< m, along front_direction, at time t
+  int rotor = 0;               ///< fault: which rotor, 0-3
+  double thrust_factor = 0.0;  ///< fault: share of thrust left, [0, 1]
+  double stuck_speed = -1.0;   ///< fault: stuck at this speed, rad/s (-1: not stuck)
 };
 
 /// A generated group: its drones (indices into Scene::drones) and where its layout is centred.
@@ -95,31 +95,31 @@ struct GroupDesc {
 };
 
 struct CameraDesc {
-  std::string mode = "fixed";                          ///< fixed | follow | orbit
+  std::string mode = "fixed";                             ///< fixed | follow | orbit
   Eigen::Vector3d position = Eigen::Vector3d(-4, -4, 3);  ///< eye, m (fixed)
   Eigen::Vector3d look_at = Eigen::Vector3d(0, 0, 1.5);   ///< m (fixed, orbit centre)
-  std::string follow;                                  ///< drone name (follow)
-  double distance = 3.0;                               ///< m (follow, orbit)
-  double fov_deg = 60.0;                               ///< vertical field of view
-  double orbit_period = 20.0;                          ///< s per turn (orbit)
-  bool shadows = true;                                 ///< drone shadows on the ground
-  bool targets = true;                                 ///< orange star at each setpoint
-  bool trails = false;                                 ///< recent positions as lines
-  double trail_seconds = 3.0;                          ///< trail length, s
-  bool wind_arrow = true;                              ///< an arrow along the wind, when there is wind
+  std::string follow;                                     ///< drone name (follow)
+  double distance = 3.0;                                  ///< m (follow, orbit)
+  double fov_deg = 60.0;                                  ///< vertical field of view
+  double orbit_period = 20.0;                             ///< s per turn (orbit)
+  bool shadows = true;                                    ///< drone shadows on the ground
+  bool targets = true;                                    ///< orange star at each setpoint
+  bool trails = false;                                    ///< recent positions as lines
+  double trail_seconds = 3.0;                             ///< trail length, s
+  bool wind_arrow = true;                                 ///< an arrow along the wind, when there is wind
 };
 
 struct Scene {
   std::string name;
   std::string file;
   int drones_line = 1, drones_col = 1;  ///< where the drones are listed (for errors about them all)
-  double duration = 10.0;  ///< s
-  std::uint64_t seed = 0;  ///< random seed (turbulence)
+  double duration = 10.0;               ///< s
+  std::uint64_t seed = 0;               ///< random seed (turbulence)
   WorldDesc world;
   std::vector<DroneDesc> drones;
   std::vector<EventDesc> events;  ///< sorted by tick, stable
   std::vector<GroupDesc> groups;
-  std::vector<InputEvent> inputs; ///< scripted input (click, key, set, select), sorted by tick
+  std::vector<InputEvent> inputs;  ///< scripted input (click, key, set, select), sorted by tick
   CameraDesc camera;
 
   int drone_index(const std::string& drone_name) const;  ///< -1 if absent

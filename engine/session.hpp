@@ -60,8 +60,8 @@ struct SingleStep {};  ///< one tick while paused
 struct Reset {};       ///< back to the scene's start, keeping the controllers' configurations
 }  // namespace cmd
 
-using Command = std::variant<cmd::SetTarget, cmd::AppendWaypoint, cmd::SetController, cmd::SetWind, cmd::Push,
-                             cmd::SetExternal, cmd::SetTrajectory, cmd::Pause, cmd::SingleStep, cmd::Reset>;
+using Command = std::variant<cmd::SetTarget, cmd::AppendWaypoint, cmd::SetController, cmd::SetWind, cmd::Push, cmd::SetExternal,
+                             cmd::SetTrajectory, cmd::Pause, cmd::SingleStep, cmd::Reset>;
 
 class Session;
 
@@ -110,7 +110,7 @@ struct SwarmSummary {
   double min_separation_m = 0.0;  ///< closest approach of two drone centres, at the log rate
   std::string closest_a, closest_b;
   double closest_at_s = 0.0;
-  int collisions = 0;             ///< drone-drone contacts
+  int collisions = 0;  ///< drone-drone contacts
   double worst_final_error_m = 0.0;
   std::string worst_drone;
   std::vector<std::string> crashed;

@@ -15,28 +15,28 @@ class World;
 
 struct DroneSnapshot {
   std::string name;
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();             ///< m
-  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  ///< attitude
-  Eigen::Vector3d color = Eigen::Vector3d::Ones();           ///< RGB in [0, 1]
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();                                      ///< m
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();                           ///< attitude
+  Eigen::Vector3d color = Eigen::Vector3d::Ones();                                    ///< RGB in [0, 1]
   Eigen::Matrix<double, 3, 4> rotor_positions = Eigen::Matrix<double, 3, 4>::Zero();  ///< body frame, m
-  Eigen::Vector4d spins = Eigen::Vector4d::Ones();           ///< +1 / -1 per rotor
-  Eigen::Vector4d rotor_angles = Eigen::Vector4d::Zero();    ///< propeller angles, rad
-  double arm_length = 0.1;                                   ///< m (scales the meshes)
-  double prop_radius = 0.05;                                 ///< m
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();          ///< position setpoint, m
-  std::vector<Eigen::Vector3d> waypoints;                    ///< queued after the target, m
-  Eigen::Vector3d push_W = Eigen::Vector3d::Zero();          ///< the push acting now (zero: none), N
-  double weight = 1.0;                                       ///< m g, N (the push arrow's scale)
+  Eigen::Vector4d spins = Eigen::Vector4d::Ones();                                    ///< +1 / -1 per rotor
+  Eigen::Vector4d rotor_angles = Eigen::Vector4d::Zero();                             ///< propeller angles, rad
+  double arm_length = 0.1;                                                            ///< m (scales the meshes)
+  double prop_radius = 0.05;                                                          ///< m
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();                                   ///< position setpoint, m
+  std::vector<Eigen::Vector3d> waypoints;                                             ///< queued after the target, m
+  Eigen::Vector3d push_W = Eigen::Vector3d::Zero();                                   ///< the push acting now (zero: none), N
+  double weight = 1.0;                                                                ///< m g, N (the push arrow's scale)
   bool crashed = false;
-  bool selected = false;                                     ///< set by the GUI
+  bool selected = false;  ///< set by the GUI
 };
 
 struct Snapshot {
-  double time = 0.0;                                  ///< s
+  double time = 0.0;  ///< s
   bool ground = true;
-  Eigen::Vector3d wind = Eigen::Vector3d::Zero();     ///< m/s
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();  ///< m/s
   std::vector<DroneSnapshot> drones;
-  std::vector<std::vector<Eigen::Vector3f>> trails;   ///< per drone, oldest first (may be empty)
+  std::vector<std::vector<Eigen::Vector3f>> trails;  ///< per drone, oldest first (may be empty)
 };
 
 Snapshot take_snapshot(const World& world);
@@ -46,7 +46,10 @@ class Trails {
  public:
   /// Adds the snapshot's positions (once per distinct time) and copies the trails into it.
   void record(Snapshot& snapshot, double seconds);
-  void clear() { points_.clear(); times_.clear(); }
+  void clear() {
+    points_.clear();
+    times_.clear();
+  }
 
  private:
   std::vector<std::deque<Eigen::Vector3f>> points_;

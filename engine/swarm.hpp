@@ -27,8 +27,8 @@ struct LayoutDesc {
   double rise = 0.0;                               ///< helix: m per drone
   std::optional<double> per_turn;                  ///< helix: drones per turn (circle: all of them)
   Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();  ///< random, about base
-  std::uint64_t seed = 0;                          ///< random
-  std::vector<Eigen::Vector3d> points;             ///< points, about base
+  std::uint64_t seed = 0;                                                                ///< random
+  std::vector<Eigen::Vector3d> points;                                                   ///< points, about base
 };
 
 /// The layout's `count` slots, in order. A random layout samples uniformly in its box, keeping

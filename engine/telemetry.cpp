@@ -5,7 +5,6 @@
 #include <cstring>
 #include <stdexcept>
 
-
 namespace dronesim {
 
 const char* TelemetryWriter::header() {

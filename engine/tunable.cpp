@@ -48,7 +48,6 @@ FieldValue numbers(const Eigen::VectorXd& v) { return {std::vector<double>(v.dat
 
 }  // namespace
 
-
 const std::vector<FieldSpec>& field_specs() {
   static const std::vector<FieldSpec> specs = {
       choice("type", {"cascaded", "lqr", "open_loop"}),

@@ -17,13 +17,13 @@ namespace dronesim {
 struct FieldSpec {
   enum class Scope { controller, drone, world };
   enum class Type { number, toggle, choice };
-  std::string name;     ///< e.g. "gains.kp"
+  std::string name;  ///< e.g. "gains.kp"
   Scope scope = Scope::controller;
   Type type = Type::number;
-  int size = 1;         ///< numbers per value
-  double min = 0.0;     ///< smallest value allowed
-  bool min_open = false;  ///< min itself is not allowed
-  double max = 0.0;     ///< largest value allowed
+  int size = 1;                      ///< numbers per value
+  double min = 0.0;                  ///< smallest value allowed
+  bool min_open = false;             ///< min itself is not allowed
+  double max = 0.0;                  ///< largest value allowed
   std::vector<std::string> choices;  ///< Type::choice
   std::string unit;
 };

@@ -24,16 +24,15 @@ bool finite_body(const btRigidBody& b) {
   return std::isfinite(sum + v.x() + v.y() + v.z());
 }
 
-constexpr double kRunawayDistance = 1e5;  // m
-constexpr double kRunawaySpeed = 1e3;     // m/s
+constexpr double kRunawayDistance = 1e5;    // m
+constexpr double kRunawaySpeed = 1e3;       // m/s
 constexpr std::size_t kParallelFrom = 512;  // drones
-constexpr unsigned kMaxThreads = 64;         // DRONESIM_THREADS is capped here
-constexpr double kCollisionGap = 0.2;         // s apart before a new contact counts again
+constexpr unsigned kMaxThreads = 64;        // DRONESIM_THREADS is capped here
+constexpr double kCollisionGap = 0.2;       // s apart before a new contact counts again
 
 }  // namespace
 
-World::World(const Scene& scene, std::uint64_t seed)
-    : scene_(&scene), seed_(seed), dt_(1.0 / scene.world.physics_hz) {
+World::World(const Scene& scene, std::uint64_t seed) : scene_(&scene), seed_(seed), dt_(1.0 / scene.world.physics_hz) {
   build();
   // Opt-in (DRONESIM_THREADS=N): on the 2-core machines measured (README, Performance) Bullet's
   // single-threaded step is ~70 % of the time and waking a worker costs about as much as it
@@ -79,8 +78,7 @@ void World::build() {
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
-  dynamics_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
-                                                        collision_config_.get());
+  dynamics_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), collision_config_.get());
   dynamics_->setGravity(btVector3(0, 0, -scene.world.gravity));
 
   if (scene.world.ground) {

@@ -33,26 +33,26 @@ namespace dronesim {
 
 /// Live state of one drone in the world (what changes every step).
 struct DroneRuntime {
-  const DroneDesc* desc = nullptr;          ///< scene entry
-  std::unique_ptr<Quadrotor> quad;          ///< body, rotors, mixer
+  const DroneDesc* desc = nullptr;  ///< scene entry
+  std::unique_ptr<Quadrotor> quad;  ///< body, rotors, mixer
   std::unique_ptr<ctrl::Controller> controller;
-  ctrl::ExternalController* external = nullptr;  ///< the controller, when it takes commands from outside
-  ctrl::Setpoint setpoint;                  ///< current reference
-  ctrl::Wrench last_wrench;                 ///< last controller output
-  bool last_saturated = false;              ///< mixer clipped the last command
-  long control_every = 1;                   ///< physics ticks per controller step
-  long control_phase = 0;                   ///< the controller runs when tick % control_every == this
+  ctrl::ExternalController* external = nullptr;          ///< the controller, when it takes commands from outside
+  ctrl::Setpoint setpoint;                               ///< current reference
+  ctrl::Wrench last_wrench;                              ///< last controller output
+  bool last_saturated = false;                           ///< mixer clipped the last command
+  long control_every = 1;                                ///< physics ticks per controller step
+  long control_phase = 0;                                ///< the controller runs when tick % control_every == this
   Eigen::Vector3d push_force = Eigen::Vector3d::Zero();  ///< active scripted push, N
-  long push_until_tick = -1;                ///< push ends before this tick
+  long push_until_tick = -1;                             ///< push ends before this tick
   bool crashed = false;
-  bool in_world = true;                     ///< false once removed for diverging
+  bool in_world = true;  ///< false once removed for diverging
   std::string crash_reason;
-  double crash_time = -1.0;                 ///< s
-  int collisions = 0;                       ///< bumps with other drones (contact after >= 0.2 s apart)
-  std::deque<Eigen::Vector3d> waypoints;    ///< flown in order after the current target, m
-  double target_changed_at = 0.0;           ///< time of the last setpoint change, s
+  double crash_time = -1.0;                                      ///< s
+  int collisions = 0;                                            ///< bumps with other drones (contact after >= 0.2 s apart)
+  std::deque<Eigen::Vector3d> waypoints;                         ///< flown in order after the current target, m
+  double target_changed_at = 0.0;                                ///< time of the last setpoint change, s
   Eigen::Vector3d position_at_change = Eigen::Vector3d::Zero();  ///< position then, m
-  std::optional<TrajectoryDesc> trajectory; ///< when set, the setpoint follows it every tick
+  std::optional<TrajectoryDesc> trajectory;                      ///< when set, the setpoint follows it every tick
 };
 
 class World {
@@ -126,8 +126,8 @@ class World {
   double dt_;
   long tick_ = 0;
   std::size_t next_event_ = 0;
-  WindDesc wind_desc_;          ///< current steady wind and turbulence
-  Eigen::Vector3d wind_;        ///< steady + gust, m/s
+  WindDesc wind_desc_;    ///< current steady wind and turbulence
+  Eigen::Vector3d wind_;  ///< steady + gust, m/s
   Eigen::Vector3d gust_ = Eigen::Vector3d::Zero();
   // A gust front (scene wind event with `front`): ahead of it the old steady wind.
   Eigen::Vector3d front_dir_ = Eigen::Vector3d::Zero();  ///< unit; zero: no front
@@ -143,16 +143,16 @@ class World {
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics_;
   std::unique_ptr<btCollisionShape> ground_shape_;
   std::unique_ptr<btRigidBody> ground_;
-  std::vector<std::unique_ptr<Airframe>> airframes_;  ///< one shape and mixer per model
+  std::vector<std::unique_ptr<Airframe>> airframes_;              ///< one shape and mixer per model
   std::map<const QuadrotorModel*, const Airframe*> airframe_of_;  ///< model -> its airframe
 
   std::vector<DroneRuntime> drones_;
   std::map<std::pair<int, int>, long> last_touch_;  ///< drone pair -> last tick they were in contact
-  std::vector<Eigen::Vector3d> v_before_;   ///< velocities before the step, for impact speeds
-  std::vector<char> diverged_;              ///< per drone, set by advance()
-  std::unique_ptr<ParallelFor> pool_;       ///< worker threads, for large swarms only
-  std::unique_ptr<Downwash> downwash_;      ///< wakes between drones (world option)
-  std::vector<WakeSource> wakes_;           ///< per drone, rebuilt each step
+  std::vector<Eigen::Vector3d> v_before_;           ///< velocities before the step, for impact speeds
+  std::vector<char> diverged_;                      ///< per drone, set by advance()
+  std::unique_ptr<ParallelFor> pool_;               ///< worker threads, for large swarms only
+  std::unique_ptr<Downwash> downwash_;              ///< wakes between drones (world option)
+  std::vector<WakeSource> wakes_;                   ///< per drone, rebuilt each step
   std::vector<Eigen::Vector3d> downwash_forces_;
 };
 

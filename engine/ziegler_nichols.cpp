@@ -7,10 +7,10 @@
 namespace dronesim {
 namespace {
 
-constexpr double kStep = 0.05;      // m, small enough to stay clear of saturation
-constexpr double kDuration = 30.0;  // s
-constexpr double kFirstGain = 0.05;     // x mass, N/m
-constexpr double kLastGain = 1e4;       // x mass: the doubling search stops here
+constexpr double kStep = 0.05;       // m, small enough to stay clear of saturation
+constexpr double kDuration = 30.0;   // s
+constexpr double kFirstGain = 0.05;  // x mass, N/m
+constexpr double kLastGain = 1e4;    // x mass: the doubling search stops here
 constexpr int kBisections = 24;
 
 /// Simulates P-only control on `axis` at gain kp and measures the oscillation.

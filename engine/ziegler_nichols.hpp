@@ -22,9 +22,9 @@ struct ZnTrial {
 
 struct ZieglerNicholsResult {
   bool found = false;
-  double ku = 0.0;           ///< ultimate gain, N/m
-  double tu = 0.0;           ///< ultimate period, s
-  ctrl::PidGains gains;      ///< the classic rule
+  double ku = 0.0;       ///< ultimate gain, N/m
+  double tu = 0.0;       ///< ultimate period, s
+  ctrl::PidGains gains;  ///< the classic rule
   std::vector<ZnTrial> trials;
 };
 

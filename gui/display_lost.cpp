@@ -15,9 +15,10 @@ std::function<void()>& finisher() {
 }
 
 int io_error(Display*) {
-  std::fputs("dronesim: the window's display connection was lost (the window was killed from outside, or the X server went); "
-             "completing the files\n",
-             stderr);
+  std::fputs(
+      "dronesim: the window's display connection was lost (the window was killed from outside, or the X server went); "
+      "completing the files\n",
+      stderr);
   if (finisher()) {
     // Once: a second I/O error while finishing must not finish again.
     const std::function<void()> f = std::exchange(finisher(), {});

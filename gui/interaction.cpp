@@ -17,13 +17,20 @@ json vec_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v
 
 const char* kind_name(InputEvent::Kind k) {
   switch (k) {
-    case InputEvent::Kind::click: return "click";
-    case InputEvent::Kind::drag: return "drag";
-    case InputEvent::Kind::wheel: return "wheel";
-    case InputEvent::Kind::key: return "key";
-    case InputEvent::Kind::set: return "set";
-    case InputEvent::Kind::select: return "select";
-    case InputEvent::Kind::push: return "push";
+    case InputEvent::Kind::click:
+      return "click";
+    case InputEvent::Kind::drag:
+      return "drag";
+    case InputEvent::Kind::wheel:
+      return "wheel";
+    case InputEvent::Kind::key:
+      return "key";
+    case InputEvent::Kind::set:
+      return "set";
+    case InputEvent::Kind::select:
+      return "select";
+    case InputEvent::Kind::push:
+      return "push";
   }
   return "?";
 }
@@ -170,8 +177,12 @@ std::string Interaction::handle(InputEvent e) {
       why = click(e);
       clicked_ = true;
       break;
-    case InputEvent::Kind::drag: drag(e); return {};
-    case InputEvent::Kind::wheel: wheel(e); return {};
+    case InputEvent::Kind::drag:
+      drag(e);
+      return {};
+    case InputEvent::Kind::wheel:
+      wheel(e);
+      return {};
     case InputEvent::Kind::key:
       if (e.key == "p") {
         // A push of the selected drones: recorded as the pushes it makes.
@@ -188,7 +199,9 @@ std::string Interaction::handle(InputEvent e) {
       }
       why = key(e.key);
       break;
-    case InputEvent::Kind::set: why = set(e); break;
+    case InputEvent::Kind::set:
+      why = set(e);
+      break;
     case InputEvent::Kind::select: {
       std::vector<char> sel(selected_.size(), 0);
       for (const std::string& n : e.names) {
@@ -205,7 +218,8 @@ std::string Interaction::handle(InputEvent e) {
     case InputEvent::Kind::push: {
       const int i = drone_index(e.drone);
       if (i < 0) why = "no drone named '" + e.drone + "'";
-      else if (!e.force.allFinite() || !(e.duration > 0.0 && std::isfinite(e.duration))) why = "push: force and duration must be finite, duration positive";
+      else if (!e.force.allFinite() || !(e.duration > 0.0 && std::isfinite(e.duration)))
+        why = "push: force and duration must be finite, duration positive";
       else session_->submit(cmd::Push{static_cast<std::size_t>(i), e.force, e.duration});
       break;
     }
@@ -382,7 +396,8 @@ void Interaction::before_tick(Session& session) {
     keep.swap(recording_);  // scripted input is the scene's, not the person's: not recorded
     const std::string why = handle(e);
     keep.swap(recording_);
-    if (!why.empty()) std::fprintf(stderr, "dronesim: t = %.3f s: scripted %s refused: %s\n", session.world().time(), kind_name(e.kind), why.c_str());
+    if (!why.empty())
+      std::fprintf(stderr, "dronesim: t = %.3f s: scripted %s refused: %s\n", session.world().time(), kind_name(e.kind), why.c_str());
   }
 }
 
@@ -437,19 +452,24 @@ void Interaction::record(const InputEvent& e) {
                      {"width", e.camera->width},
                      {"height", e.camera->height}};
       break;
-    case InputEvent::Kind::key: j["key"] = e.key; break;
+    case InputEvent::Kind::key:
+      j["key"] = e.key;
+      break;
     case InputEvent::Kind::set:
       j["drone"] = e.drone;
       j["field"] = e.field;
       j["value"] = e.value.text.empty() ? json(e.value.numbers) : json(e.value.text);
       break;
-    case InputEvent::Kind::select: j["names"] = e.names; break;
+    case InputEvent::Kind::select:
+      j["names"] = e.names;
+      break;
     case InputEvent::Kind::push:
       j["drone"] = e.drone;
       j["force"] = vec_json(e.force);
       j["duration"] = e.duration;
       break;
-    default: break;
+    default:
+      break;
   }
   *recording_ << j.dump() << "\n";
   recording_->flush();

@@ -57,12 +57,12 @@ class Interaction final : public TickListener {
   /// Half the size of what the scene holds (drones' starts, targets), m, at least kMinExtent:
   /// the camera's limits scale with it, as MuJoCo's do with the model's extent.
   double scene_extent() const { return extent_; }
-  static constexpr double kMinExtent = 5.0;            ///< m
-  static constexpr double kMinEyeHeight = 0.05;        ///< m above the ground: never under it
-  static constexpr double kOrbitRadPerPixel = 0.008;   ///< rad per pixel of right drag
-  static constexpr double kMaxPitch = 1.45;            ///< rad: short of straight down, where yaw is undefined
-  static constexpr double kZoomPerNotch = 0.88;        ///< distance factor per wheel notch
-  static constexpr double kMinDistance = 0.2;          ///< m
+  static constexpr double kMinExtent = 5.0;           ///< m
+  static constexpr double kMinEyeHeight = 0.05;       ///< m above the ground: never under it
+  static constexpr double kOrbitRadPerPixel = 0.008;  ///< rad per pixel of right drag
+  static constexpr double kMaxPitch = 1.45;           ///< rad: short of straight down, where yaw is undefined
+  static constexpr double kZoomPerNotch = 0.88;       ///< distance factor per wheel notch
+  static constexpr double kMinDistance = 0.2;         ///< m
   const std::string& last_error() const { return last_error_; }
   /// A notice for the person (a click ended a trajectory, a scripted event replaced a target they
   /// set, a screenshot was written): the latest, with the session's wall time it was made at.
@@ -90,10 +90,10 @@ class Interaction final : public TickListener {
   std::string set(const InputEvent& e);
   void drag(const InputEvent& e);
   void wheel(const InputEvent& e);
-  void clamp_look_at();  ///< on or above the ground, within a few extents of the scene
+  void clamp_look_at();        ///< on or above the ground, within a few extents of the scene
   void centre_on_selection();  ///< key c (and a double click on a drone)
-  void user_camera();  ///< takes over the view from the scene camera
-  void reset_view();   ///< back to the scene's camera (key v)
+  void user_camera();          ///< takes over the view from the scene camera
+  void reset_view();           ///< back to the scene's camera (key v)
   void record(const InputEvent& e);
   void notice_scripted_events(Session& session);
   void refresh();  ///< when stale, reads targets, queues, configurations and wind back from the world
@@ -105,9 +105,9 @@ class Interaction final : public TickListener {
   std::vector<ctrl::ControllerConfig> configs_;
   std::vector<std::vector<Eigen::Vector3d>> plan_;  ///< per drone: target, then queued waypoints
   WindDesc wind_;
-  int submitted_ = 0;            ///< commands submitted since the last tick boundary
-  bool stale_ = true;            ///< the world may have moved on from plan_, configs_, wind_
-  bool paused_ = false;          ///< what the last pause toggle asked for
+  int submitted_ = 0;    ///< commands submitted since the last tick boundary
+  bool stale_ = true;    ///< the world may have moved on from plan_, configs_, wind_
+  bool paused_ = false;  ///< what the last pause toggle asked for
   bool ground_picking_ = false;
   bool follow_ = false;
   bool help_ = false;

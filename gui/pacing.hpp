@@ -14,14 +14,14 @@
 namespace dronesim {
 
 struct Pacing {
-  static constexpr double kMaxFrameSeconds = 0.1;   ///< a frame's wall time counts for at most this
-  static constexpr double kRealTimeBudget = 0.05;   ///< s of ticks per frame at real time (20 fps at worst)
-  static constexpr double kFastBudget = 0.014;      ///< s of ticks per frame as fast as possible (~60 fps)
-  static constexpr long kClockEvery = 64;           ///< ticks between looks at the clock (it costs a syscall)
+  static constexpr double kMaxFrameSeconds = 0.1;  ///< a frame's wall time counts for at most this
+  static constexpr double kRealTimeBudget = 0.05;  ///< s of ticks per frame at real time (20 fps at worst)
+  static constexpr double kFastBudget = 0.014;     ///< s of ticks per frame as fast as possible (~60 fps)
+  static constexpr long kClockEvery = 64;          ///< ticks between looks at the clock (it costs a syscall)
 
-  double speed = 1.0;               ///< real-time factor asked for
+  double speed = 1.0;  ///< real-time factor asked for
   bool as_fast_as_possible = false;
-  double ticks_due = 0.0;           ///< the fraction of a tick carried to the next frame
+  double ticks_due = 0.0;  ///< the fraction of a tick carried to the next frame
 
   /// Advances `session` for a frame that took `wall_dt` s; `clock` gives the wall time now (s).
   /// Returns the ticks the world advanced.

@@ -159,8 +159,8 @@ void Panel::sample() {
   push(hist_.thrust, d.last_wrench.thrust);
   for (int r = 0; r < 4; ++r) push(hist_.w[r], d.quad->rotor_speeds()[r]);
   while (!hist_.t.empty() && hist_.t.front() < w.time() - kPlotSeconds) {
-    for (std::deque<float>* q : {&hist_.t, &hist_.x, &hist_.y, &hist_.z, &hist_.xr, &hist_.yr, &hist_.zr, &hist_.tilt,
-                                 &hist_.att_err, &hist_.thrust, &hist_.w[0], &hist_.w[1], &hist_.w[2], &hist_.w[3]}) {
+    for (std::deque<float>* q : {&hist_.t, &hist_.x, &hist_.y, &hist_.z, &hist_.xr, &hist_.yr, &hist_.zr, &hist_.tilt, &hist_.att_err,
+                                 &hist_.thrust, &hist_.w[0], &hist_.w[1], &hist_.w[2], &hist_.w[3]}) {
       q->pop_front();
     }
   }
@@ -313,7 +313,8 @@ void Panel::controller_section(std::size_t f) {
   const bool cascaded = c.type == ctrl::ControllerType::cascaded, lqr = c.type == ctrl::ControllerType::lqr;
   const std::string unused = std::string(" (not used by ") + ctrl::to_string(c.type) + ")";
   ImGui::BeginDisabled(!cascaded);
-  if (ImGui::TreeNodeEx(("position PID (per axis x, y, z)" + (cascaded ? std::string() : unused) + "###pid").c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
+  if (ImGui::TreeNodeEx(("position PID (per axis x, y, z)" + (cascaded ? std::string() : unused) + "###pid").c_str(),
+                        ImGuiTreeNodeFlags_DefaultOpen)) {
     field("kp (N/m)", "gains.kp", controller_field(c, "gains.kp"), 0.0f, span(m.position.kp, "gains.kp"));
     field("ki (N/(m s))", "gains.ki", controller_field(c, "gains.ki"), 0.0f, span(m.position.ki, "gains.ki"));
     field("kd (N/(m/s))", "gains.kd", controller_field(c, "gains.kd"), 0.0f, span(m.position.kd, "gains.kd"));
@@ -330,8 +331,8 @@ void Panel::controller_section(std::size_t f) {
     const double brake = std::isfinite(m.position.brake_accel) ? std::max(1.0, 4.0 * m.position.brake_accel) : 20.0;
     field("brake_accel (m/s^2): plan to brake at", "gains.brake_accel", controller_field(c, "gains.brake_accel"), 0.1f,
           static_cast<float>(brake), true);
-    field("max_position_error (m): error cap", "gains.max_position_error",
-          controller_field(c, "gains.max_position_error"), 0.05f, 20.0f, true);
+    field("max_position_error (m): error cap", "gains.max_position_error", controller_field(c, "gains.max_position_error"), 0.05f, 20.0f,
+          true);
     bool ff = c.position.rate_feedforward;
     if (ImGui::Checkbox("rate feed-forward (w_d = dR_d/dt)", &ff)) set("gains.rate_feedforward", numbers({ff ? 1.0 : 0.0}));
     ImGui::TreePop();
@@ -343,7 +344,8 @@ void Panel::controller_section(std::size_t f) {
   }
   ImGui::EndDisabled();
   ImGui::BeginDisabled(!lqr);
-  if (ImGui::TreeNodeEx(("LQR weights (CARE solved again on change)" + (lqr ? std::string() : unused) + "###lqrweights").c_str(), lqr ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
+  if (ImGui::TreeNodeEx(("LQR weights (CARE solved again on change)" + (lqr ? std::string() : unused) + "###lqrweights").c_str(),
+                        lqr ? ImGuiTreeNodeFlags_DefaultOpen : 0)) {
     field("Q: p, v, rotation, w (x, y, z each)", "lqr.q", controller_field(c, "lqr.q"), 1e-3f, 1e4f, true);
     field("R: thrust, tau x, y, z", "lqr.r", controller_field(c, "lqr.r"), 1e-3f, 1e4f, true);
     ImGui::TreePop();
@@ -359,7 +361,8 @@ void Panel::world_section(LoopState& loop) {
   float dir[3] = {static_cast<float>(in_->push_delta_v.x()), static_cast<float>(in_->push_delta_v.y()),
                   static_cast<float>(in_->push_delta_v.z())};
   ImGui::SetNextItemWidth(-1);
-  if (ImGui::SliderFloat3("##push", dir, -5.0f, 5.0f, "%.2f m/s")) in_->push_delta_v = Eigen::Vector3f(dir[0], dir[1], dir[2]).cast<double>();
+  if (ImGui::SliderFloat3("##push", dir, -5.0f, 5.0f, "%.2f m/s"))
+    in_->push_delta_v = Eigen::Vector3f(dir[0], dir[1], dir[2]).cast<double>();
   if (ImGui::Button("Push")) key("p");
   ImGui::SameLine();
   if (ImGui::Button(in_->session().paused() ? "Resume (Space)" : "Pause (Space)")) key("space");
@@ -402,8 +405,8 @@ void Panel::plots_window(int width, int height) {
   plot("x, reference (faint), m", hs.t, {{&hs.xr, IM_COL32(230, 80, 70, 110)}, {&hs.x, kAxisColours[0]}}, rows(1.0f), 0.1f);
   plot("y, m", hs.t, {{&hs.yr, IM_COL32(90, 190, 90, 110)}, {&hs.y, kAxisColours[1]}}, rows(1.0f), 0.1f);
   plot("z, m", hs.t, {{&hs.zr, IM_COL32(90, 140, 240, 110)}, {&hs.z, kAxisColours[2]}}, rows(1.0f), 0.1f);
-  plot("tilt (orange), att. error, deg", hs.t,
-       {{&hs.tilt, IM_COL32(240, 160, 60, 255)}, {&hs.att_err, IM_COL32(230, 230, 230, 255)}}, rows(1.3f), 2.0f);
+  plot("tilt (orange), att. error, deg", hs.t, {{&hs.tilt, IM_COL32(240, 160, 60, 255)}, {&hs.att_err, IM_COL32(230, 230, 230, 255)}},
+       rows(1.3f), 2.0f);
   const QuadrotorModel& m = world.drone(drone).quad->model();
   plot("thrust, N", hs.t, {{&hs.thrust, IM_COL32(200, 120, 240, 255)}}, rows(1.2f),
        static_cast<float>(0.1 * m.mass * world.scene().world.gravity));
@@ -453,7 +456,8 @@ void Panel::metrics_section(std::size_t f, LoopState& loop) {
   // for kNoteSeconds.
   constexpr double kNoteSeconds = 6.0;
   if (!in_->last_error().empty()) ImGui::TextColored(kRed, "input refused: %s", in_->last_error().c_str());
-  else if (!in_->note().empty() && s.wall_seconds() - in_->note_time() < kNoteSeconds) ImGui::TextColored(kYellow, "%s", in_->note().c_str());
+  else if (!in_->note().empty() && s.wall_seconds() - in_->note_time() < kNoteSeconds)
+    ImGui::TextColored(kYellow, "%s", in_->note().c_str());
   else if (!s.messages().empty()) ImGui::TextColored(kRed, "%s", s.messages().back().c_str());
   else ImGui::TextUnformatted("");
 }
@@ -538,8 +542,8 @@ void Panel::view_overlay(int view_width) {
   ImGui::SetNextWindowPos(ImVec2(10.0f, 10.0f), ImGuiCond_Always);
   ImGui::SetNextWindowBgAlpha(in_->help_shown() ? 0.85f : 0.45f);
   ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(static_cast<float>(view_width) - 20.0f, 10000.0f));
-  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove |
+                                 ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
   ImGui::Begin("##view", nullptr, flags);
   if (in_->help_shown()) {
     ImGui::TextUnformatted("Mouse and keys (F1 or H to close)");

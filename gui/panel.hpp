@@ -20,11 +20,11 @@ namespace dronesim {
 
 /// What the panel shows and sets about the loop around it (not part of the simulation).
 struct LoopState {
-  double fps = 0.0;          ///< frames per second drawn
-  double rtf = 0.0;          ///< simulated seconds per wall-clock second
-  double speed = 1.0;        ///< asked-for real-time factor (0.1 .. 10)
+  double fps = 0.0;    ///< frames per second drawn
+  double rtf = 0.0;    ///< simulated seconds per wall-clock second
+  double speed = 1.0;  ///< asked-for real-time factor (0.1 .. 10)
   bool as_fast_as_possible = false;
-  bool quit = false;         ///< set by the Quit button
+  bool quit = false;  ///< set by the Quit button
   /// The 3D view is drawn at this fraction of the window's resolution and scaled up (the panel
   /// stays sharp). With auto_scale (the default on software GL, where the fill rate is what
   /// costs) it follows the frame rate towards kTargetFps; --render-scale or the panel fixes it.
@@ -43,8 +43,8 @@ double next_render_scale(double scale, double fps);
 
 /// What the window draws over the 3D view besides the panel (all in the view's pixels).
 struct ViewMarks {
-  const RenderList* list = nullptr;  ///< the view's labels and markers
-  Camera camera;                     ///< the camera the list was built with
+  const RenderList* list = nullptr;                   ///< the view's labels and markers
+  Camera camera;                                      ///< the camera the list was built with
   std::optional<Eigen::Vector2d> drag_from, drag_to;  ///< a Ctrl + drag push: drone and cursor
 };
 
@@ -106,6 +106,5 @@ class Panel final : public TickListener {
   bool show_plots_ = true;
   int plots_placed_w_ = -1, plots_placed_h_ = -1;  ///< the window size the plots window was placed for
 };
-
 
 }  // namespace dronesim

@@ -36,11 +36,11 @@ struct WindowInput {
   LoopState* loop = nullptr;
   double press_x = 0, press_y = 0;  ///< where the left button went down, window pixels
   bool left_down = false;
-  double scale = 1.0;               ///< framebuffer pixels per window pixel
-  double last_click_time = -1e9;    ///< for double clicks
+  double scale = 1.0;             ///< framebuffer pixels per window pixel
+  double last_click_time = -1e9;  ///< for double clicks
   Eigen::Vector2d last_click = Eigen::Vector2d::Zero();
   std::optional<std::size_t> dragged{};  ///< Ctrl + left drag: the drone being pulled
-  bool screenshot = false;          ///< F12 asked for one
+  bool screenshot = false;               ///< F12 asked for one
 };
 
 WindowInput& state(GLFWwindow* w) { return *static_cast<WindowInput*>(glfwGetWindowUserPointer(w)); }
@@ -389,10 +389,11 @@ int run_window(const Scene& scene, const GuiOptions& options) {
 
   std::sort(frame_times.begin(), frame_times.end());
   const double median = frame_times.empty() ? 0.0 : frame_times[frame_times.size() / 2];
-  std::printf("%s: %ld frames in %.2f s: %.1f fps (median frame %.1f ms, %zu drones, %dx%d), %.3f s simulated; "
-              "the panel's last real-time figure %.2fx\n",
-              scene.name.c_str(), frames, elapsed, static_cast<double>(frames) / std::max(1e-9, elapsed), 1e3 * median,
-              session.world().size(), fb_w, fb_h, session.world().time(), loop.rtf);
+  std::printf(
+      "%s: %ld frames in %.2f s: %.1f fps (median frame %.1f ms, %zu drones, %dx%d), %.3f s simulated; "
+      "the panel's last real-time figure %.2fx\n",
+      scene.name.c_str(), frames, elapsed, static_cast<double>(frames) / std::max(1e-9, elapsed), 1e3 * median, session.world().size(),
+      fb_w, fb_h, session.world().time(), loop.rtf);
   return 0;
 }
 

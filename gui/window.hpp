@@ -16,15 +16,15 @@
 namespace dronesim {
 
 struct GuiOptions {
-  int width = 1280;                    ///< window, pixels
+  int width = 1280;  ///< window, pixels
   int height = 800;
-  long max_frames = -1;                ///< stop after this many frames (-1: when closed)
-  std::string screenshot;              ///< PNG of the window after the last frame
-  std::string record;                  ///< input recording (JSON lines) for `run --replay`
-  std::string out_dir;                 ///< telemetry.csv and summary.json, as `run` writes them
-  std::optional<std::uint64_t> seed;   ///< overrides the scene's
-  double speed = 1.0;                  ///< real-time factor asked for
-  double render_scale = 0.0;           ///< 3D view resolution / window's, (0, 1]; 0: automatic (see LoopState)
+  long max_frames = -1;               ///< stop after this many frames (-1: when closed)
+  std::string screenshot;             ///< PNG of the window after the last frame
+  std::string record;                 ///< input recording (JSON lines) for `run --replay`
+  std::string out_dir;                ///< telemetry.csv and summary.json, as `run` writes them
+  std::optional<std::uint64_t> seed;  ///< overrides the scene's
+  double speed = 1.0;                 ///< real-time factor asked for
+  double render_scale = 0.0;          ///< 3D view resolution / window's, (0, 1]; 0: automatic (see LoopState)
   /// Asked once per frame: true ends the run as an interrupted one (SIGINT / SIGTERM in the app):
   /// the files are completed up to that tick and the summary says "interrupted": true.
   std::function<bool()> interrupted;

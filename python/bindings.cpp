@@ -31,8 +31,8 @@ py::object g_scene_error;  ///< dronesim.SceneError (the type)
 
 /// A float64 array of exactly `rows` x `cols` (or `cols` when rows == 1 and it is flat), all
 /// finite; ValueError otherwise.
-py::array_t<double, py::array::c_style | py::array::forcecast> checked(const py::handle& obj, py::ssize_t rows,
-                                                                      py::ssize_t cols, const char* what) {
+py::array_t<double, py::array::c_style | py::array::forcecast> checked(const py::handle& obj, py::ssize_t rows, py::ssize_t cols,
+                                                                       const char* what) {
   py::array_t<double, py::array::c_style | py::array::forcecast> a;
   try {
     a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
@@ -44,12 +44,13 @@ py::array_t<double, py::array::c_style | py::array::forcecast> checked(const py:
   if (!flat_ok && !(a.ndim() == 2 && a.shape(0) == rows && a.shape(1) == cols)) {
     std::string got = "(";
     for (py::ssize_t k = 0; k < a.ndim(); ++k) got += (k ? ", " : "") + std::to_string(a.shape(k));
-    value_error(std::string(what) + ": expected shape (" + std::to_string(rows) + ", " + std::to_string(cols) + "), got " +
-                got + (a.ndim() == 1 ? ",)" : ")"));
+    value_error(std::string(what) + ": expected shape (" + std::to_string(rows) + ", " + std::to_string(cols) + "), got " + got +
+                (a.ndim() == 1 ? ",)" : ")"));
   }
   const double* p = a.data();
   for (py::ssize_t k = 0; k < rows * cols; ++k) {
-    if (!std::isfinite(p[k])) value_error(std::string(what) + ": values must be finite (NaN or infinity at index " + std::to_string(k) + ")");
+    if (!std::isfinite(p[k]))
+      value_error(std::string(what) + ": values must be finite (NaN or infinity at index " + std::to_string(k) + ")");
   }
   return a;
 }
@@ -73,8 +74,8 @@ YAML::Node to_yaml(const py::handle& value) {
 
 class Simulation {
  public:
-  Simulation(const std::string& scene_path, std::optional<std::uint64_t> seed, const py::dict& overrides,
-             const std::string& out_dir, const std::string& text) {
+  Simulation(const std::string& scene_path, std::optional<std::uint64_t> seed, const py::dict& overrides, const std::string& out_dir,
+             const std::string& text) {
     // A scene file, or scene text (then scene_path names it in messages and places it for
     // finding models), and overrides by key path, as `dronesim sweep --set` applies them.
     YAML::Node root = text.empty() ? dronesim::load_yaml_file(scene_path) : YAML::Load(text);
@@ -179,8 +180,8 @@ class Simulation {
     const dronesim::DroneRuntime& d = session_->world().drone(i);
     if (!d.external || d.external->config().input != kind) {
       const std::string k = dronesim::ctrl::to_string(kind);
-      value_error(what + ": drone '" + d.desc->name + "' does not take " + k + " commands (give it controller: {type: external, input: " +
-                  k + "})");
+      value_error(what + ": drone '" + d.desc->name + "' does not take " + k +
+                  " commands (give it controller: {type: external, input: " + k + "})");
     }
     return d;
   }
@@ -270,8 +271,7 @@ class Simulation {
     const std::size_t i = index(who);
     const dronesim::ctrl::State x = session_->world().drone(i).quad->state();
     // Relative to where the drone is now, starting now unless the spec gives `start`.
-    auto tr = std::make_shared<const dronesim::TrajectoryDesc>(
-        dronesim::parse_trajectory(to_yaml(spec), x.p_W, time(), "set_trajectory"));
+    auto tr = std::make_shared<const dronesim::TrajectoryDesc>(dronesim::parse_trajectory(to_yaml(spec), x.p_W, time(), "set_trajectory"));
     session_->submit(dronesim::cmd::SetTrajectory{i, tr});
   }
 
@@ -449,8 +449,7 @@ PYBIND11_MODULE(_core, m) {
 
   py::class_<Simulation>(m, "Simulation")
       .def(py::init<const std::string&, std::optional<std::uint64_t>, const py::dict&, const std::string&, const std::string&>(),
-           py::arg("scene"), py::arg("seed") = py::none(), py::arg("overrides") = py::dict(), py::arg("out_dir") = "",
-           py::arg("text") = "")
+           py::arg("scene"), py::arg("seed") = py::none(), py::arg("overrides") = py::dict(), py::arg("out_dir") = "", py::arg("text") = "")
       .def_property_readonly("size", &Simulation::size)
       .def_property_readonly("time", &Simulation::time)
       .def_property_readonly("ticks", &Simulation::ticks)

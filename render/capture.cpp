@@ -9,12 +9,8 @@
 
 namespace dronesim {
 
-FrameCapture::FrameCapture(const Scene& scene, const RenderOptions& options, std::string frames_dir,
-                           std::string video_path, double fps)
-    : scene_(&scene),
-      renderer_(options, default_mesh_dir()),
-      frames_dir_(std::move(frames_dir)),
-      video_path_(std::move(video_path)) {
+FrameCapture::FrameCapture(const Scene& scene, const RenderOptions& options, std::string frames_dir, std::string video_path, double fps)
+    : scene_(&scene), renderer_(options, default_mesh_dir()), frames_dir_(std::move(frames_dir)), video_path_(std::move(video_path)) {
   std::fprintf(stderr, "dronesim: OpenGL through %s\n", gl_.describe().c_str());
   if (!frames_dir_.empty()) std::filesystem::create_directories(frames_dir_);
   if (!video_path_.empty()) {
@@ -23,8 +19,8 @@ FrameCapture::FrameCapture(const Scene& scene, const RenderOptions& options, std
     const std::filesystem::path target(video_path_);
     video_tmp_ = (target.parent_path() / (".part." + target.filename().string())).string();
     std::ostringstream cmd;
-    cmd << "'" << ffmpeg << "' -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " << options.width << "x"
-        << options.height << " -r " << fps << " -i - -pix_fmt yuv420p '" << video_tmp_ << "'";
+    cmd << "'" << ffmpeg << "' -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " << options.width << "x" << options.height << " -r " << fps
+        << " -i - -pix_fmt yuv420p '" << video_tmp_ << "'";
     ffmpeg_ = ::popen(cmd.str().c_str(), "w");
     if (!ffmpeg_) throw std::runtime_error("cannot start ffmpeg");
   }

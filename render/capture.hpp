@@ -17,8 +17,7 @@ namespace dronesim {
 class FrameCapture final : public FrameSink {
  public:
   /// frames_dir or video_path may be empty. Throws std::runtime_error (no GL, no ffmpeg, I/O).
-  FrameCapture(const Scene& scene, const RenderOptions& options, std::string frames_dir, std::string video_path,
-               double fps);
+  FrameCapture(const Scene& scene, const RenderOptions& options, std::string frames_dir, std::string video_path, double fps);
   ~FrameCapture() override;
 
   void frame(const Session& session, long index) override;
@@ -42,6 +41,5 @@ class FrameCapture final : public FrameSink {
   std::function<Camera(Snapshot&)> view_;
   std::function<void(int, int)> overlay_;
 };
-
 
 }  // namespace dronesim

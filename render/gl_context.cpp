@@ -12,17 +12,15 @@
 #include <vector>
 
 namespace dronesim {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 void pin_gl_drivers() {
 #ifdef DRONESIM_SANITIZE
   dl_iterate_phdr(
       [](dl_phdr_info* info, std::size_t, void*) {
         const char* name = info->dlpi_name;
-        if (name && (std::strstr(name, "EGL_mesa") || std::strstr(name, "GLX_mesa") || std::strstr(name, "dri") || std::strstr(name, "gallium") ||
-                     std::strstr(name, "glapi") || std::strstr(name, "LLVM"))) {
+        if (name && (std::strstr(name, "EGL_mesa") || std::strstr(name, "GLX_mesa") || std::strstr(name, "dri") ||
+                     std::strstr(name, "gallium") || std::strstr(name, "glapi") || std::strstr(name, "LLVM"))) {
           (void)dlopen(name, RTLD_LAZY | RTLD_NOLOAD | RTLD_NODELETE);
         }
         return 0;
@@ -48,8 +46,9 @@ bool try_context(EGLDisplay display, EGLContext& context, std::string& why) {
   EGLConfig config = nullptr;
   EGLint count = 0;
   eglChooseConfig(display, config_attribs, &config, 1, &count);
-  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                    EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  const EGLint context_attribs[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   context = eglCreateContext(display, count > 0 ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, context_attribs);
   if (context == EGL_NO_CONTEXT) {
     why = "cannot create an OpenGL 3.3 core context";
@@ -101,8 +100,7 @@ HeadlessGl::HeadlessGl() {
     return;
   }
   if (attempt("default display", eglGetDisplay(EGL_DEFAULT_DISPLAY))) return;
-  throw std::runtime_error("no headless OpenGL 3.3 context (" + errors +
-                           "); install libegl1 and libgl1-mesa-dri for software rendering");
+  throw std::runtime_error("no headless OpenGL 3.3 context (" + errors + "); install libegl1 and libgl1-mesa-dri for software rendering");
 }
 
 HeadlessGl::~HeadlessGl() {

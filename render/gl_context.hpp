@@ -24,7 +24,7 @@ class HeadlessGl {
   HeadlessGl& operator=(const HeadlessGl&) = delete;
 
   const std::string& platform() const { return platform_; }  ///< which platform worked
-  std::string describe() const;  ///< "platform: vendor | renderer | version"
+  std::string describe() const;                              ///< "platform: vendor | renderer | version"
 
  private:
   void* display_ = nullptr;

@@ -32,17 +32,17 @@ Image from_gl_rgba(const std::uint8_t* rgba, int width, int height);
 Image read_png(const std::string& path);
 
 struct CompareOptions {
-  int channel_threshold = 24;       ///< per-channel difference that still matches, 0-255
-  int shift = 1;                    ///< pixels of misalignment tolerated
-  double max_fail_fraction = 0.002; ///< fraction of failing pixels allowed
+  int channel_threshold = 24;        ///< per-channel difference that still matches, 0-255
+  int shift = 1;                     ///< pixels of misalignment tolerated
+  double max_fail_fraction = 0.002;  ///< fraction of failing pixels allowed
 };
 
 struct CompareResult {
   bool same_size = false;
-  long failing = 0;           ///< pixels that failed
+  long failing = 0;  ///< pixels that failed
   double fail_fraction = 1.0;
   bool pass = false;
-  Image diff;                 ///< failing pixels red over a dimmed copy of expected
+  Image diff;  ///< failing pixels red over a dimmed copy of expected
 };
 
 CompareResult compare_images(const Image& actual, const Image& expected, const CompareOptions& options = {});

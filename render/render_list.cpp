@@ -47,8 +47,7 @@ LineBatch arrow(const Vec3& a, const Vec3& b, float head, const Vec3& colour) {
 
 }  // namespace
 
-RenderList build_render_list(const Snapshot& snap, const Camera& camera, const CameraDesc& look,
-                             const RenderListOptions& options) {
+RenderList build_render_list(const Snapshot& snap, const Camera& camera, const CameraDesc& look, const RenderListOptions& options) {
   RenderList out;
   const Vec3 eye = out.eye = camera.eye().cast<float>();
   out.view_proj = (camera.projection() * camera.view()).cast<float>();
@@ -66,10 +65,9 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
   const float radius = 0.5f * (hi - lo).norm() + 1.0f;
   const Vec3 light_dir = out.light_dir = Vec3(-0.25f, -0.18f, -1.0f).normalized();
   out.light_radius = radius;
-  out.light_vp = ortho(radius, 0.1f, 4.0f * radius + 20.0f) *
-                        look_at((centre - light_dir * (2.0f * radius + 10.0f)).cast<double>(), centre.cast<double>(),
-                                Eigen::Vector3d::UnitY())
-                            .cast<float>();
+  out.light_vp =
+      ortho(radius, 0.1f, 4.0f * radius + 20.0f) *
+      look_at((centre - light_dir * (2.0f * radius + 10.0f)).cast<double>(), centre.cast<double>(), Eigen::Vector3d::UnitY()).cast<float>();
 
   const Eigen::Vector3d forward = (camera.target() - camera.eye()).normalized();
   const double focal_px = 0.5 * options.height / std::tan(camera.fov_deg() * M_PI / 360.0);
@@ -118,8 +116,8 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
       const auto star = [&](const Eigen::Vector3d& at, float scale, const Vec3& c) {
         const Vec3 tp = at.cast<float>();
         const float face = std::atan2(eye.y() - tp.y(), eye.x() - tp.x()) + static_cast<float>(M_PI / 2);
-        groups[kStar].push_back(instance(
-            transform(Eigen::AngleAxisf(face, Vec3::UnitZ()).toRotationMatrix(), tp, Vec3::Constant(scale * size)), c, 0.55f));
+        groups[kStar].push_back(
+            instance(transform(Eigen::AngleAxisf(face, Vec3::UnitZ()).toRotationMatrix(), tp, Vec3::Constant(scale * size)), c, 0.55f));
       };
       star(d.target, d.selected ? 1.3f : 1.0f, d.selected ? Vec3(1.0f, 0.85f, 0.1f) : Vec3(1.0f, 0.55f, 0.05f));
       if (n <= kLabelAllTargets || d.selected) {
@@ -132,24 +130,24 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
   out.ground = snap.ground;
   out.shadows = look.shadows;
   if (snap.ground && look.shadows && n > 0) {
-  // The drones' shadow footprint on z = 0: each drone's bounding sphere carried down the light
-  // direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach (two
-  // shadow-map texels) plus a margin. Outside it the shadow map holds only the cleared depth,
-  // so the lookup would return 1 exactly: the cheap variant draws the same pixels.
-  if (look.shadows && n > 0) {
-    const float reach = 3.0f * 2.0f * radius / static_cast<float>(options.shadow_size) + 0.05f;
-    Eigen::Vector2f lo2 = Eigen::Vector2f::Constant(1e9f), hi2 = Eigen::Vector2f::Constant(-1e9f);
-    for (const DroneSnapshot& d : snap.drones) {
-      const Vec3 p = d.p_W.cast<float>();
-      const float r = static_cast<float>(1.5 * d.arm_length + d.prop_radius) / std::abs(light_dir.z()) + reach;
-      const Eigen::Vector2f c = p.head<2>() + light_dir.head<2>() * (p.z() / -light_dir.z());
-      lo2 = lo2.cwiseMin(c - Eigen::Vector2f::Constant(r));
-      hi2 = hi2.cwiseMax(c + Eigen::Vector2f::Constant(r));
+    // The drones' shadow footprint on z = 0: each drone's bounding sphere carried down the light
+    // direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach (two
+    // shadow-map texels) plus a margin. Outside it the shadow map holds only the cleared depth,
+    // so the lookup would return 1 exactly: the cheap variant draws the same pixels.
+    if (look.shadows && n > 0) {
+      const float reach = 3.0f * 2.0f * radius / static_cast<float>(options.shadow_size) + 0.05f;
+      Eigen::Vector2f lo2 = Eigen::Vector2f::Constant(1e9f), hi2 = Eigen::Vector2f::Constant(-1e9f);
+      for (const DroneSnapshot& d : snap.drones) {
+        const Vec3 p = d.p_W.cast<float>();
+        const float r = static_cast<float>(1.5 * d.arm_length + d.prop_radius) / std::abs(light_dir.z()) + reach;
+        const Eigen::Vector2f c = p.head<2>() + light_dir.head<2>() * (p.z() / -light_dir.z());
+        lo2 = lo2.cwiseMin(c - Eigen::Vector2f::Constant(r));
+        hi2 = hi2.cwiseMax(c + Eigen::Vector2f::Constant(r));
+      }
+      const float edge = kGroundHalf - 1e-3f;
+      out.shadow_footprint << std::clamp(lo2.x(), -edge, edge), std::clamp(lo2.y(), -edge, edge), std::clamp(hi2.x(), -edge, edge),
+          std::clamp(hi2.y(), -edge, edge);
     }
-    const float edge = kGroundHalf - 1e-3f;
-    out.shadow_footprint << std::clamp(lo2.x(), -edge, edge), std::clamp(lo2.y(), -edge, edge), std::clamp(hi2.x(), -edge, edge),
-        std::clamp(hi2.y(), -edge, edge);
-  }
   }
 
   if (look.trails) {
@@ -163,8 +161,7 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
   if (look.targets) {
     for (const DroneSnapshot& d : snap.drones) {
       if (d.waypoints.empty()) continue;
-      std::vector<float> pts{static_cast<float>(d.target.x()), static_cast<float>(d.target.y()),
-                             static_cast<float>(d.target.z())};
+      std::vector<float> pts{static_cast<float>(d.target.x()), static_cast<float>(d.target.y()), static_cast<float>(d.target.z())};
       for (const Eigen::Vector3d& w : d.waypoints) {
         pts.insert(pts.end(), {static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())});
       }
@@ -186,8 +183,8 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     if (!d.crashed) continue;
     const Vec3 c = d.p_W.cast<float>() + Vec3(0.0f, 0.0f, 0.02f);
     const float a = 1.5f * static_cast<float>(d.arm_length);
-    crosses.points.insert(crosses.points.end(), {c.x() - a, c.y() - a, c.z(), c.x() + a, c.y() + a, c.z(),
-                                                 c.x() - a, c.y() + a, c.z(), c.x() + a, c.y() - a, c.z()});
+    crosses.points.insert(crosses.points.end(), {c.x() - a, c.y() - a, c.z(), c.x() + a, c.y() + a, c.z(), c.x() - a, c.y() + a, c.z(),
+                                                 c.x() + a, c.y() - a, c.z()});
   }
   if (!crosses.points.empty()) out.lines.push_back(std::move(crosses));
   const Vec3 wind = snap.wind.cast<float>();

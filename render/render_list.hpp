@@ -32,9 +32,9 @@ enum RenderGroup { kBody, kArm, kMotor, kProp, kStar, kMotorUnshadowed, kPropUns
 
 /// A polyline or a set of segments in one colour, world coordinates.
 struct LineBatch {
-  bool strip = true;                ///< a connected strip (else independent segments, two points each)
+  bool strip = true;  ///< a connected strip (else independent segments, two points each)
   Eigen::Vector3f colour = Eigen::Vector3f::Zero();
-  std::vector<float> points;        ///< x, y, z per point
+  std::vector<float> points;  ///< x, y, z per point
 };
 
 /// Text at a point of the view (the window draws it with ImGui; headless frames draw none).
@@ -45,19 +45,19 @@ struct Label {
 };
 
 struct RenderList {
-  Eigen::Vector3f eye = Eigen::Vector3f::Zero();             ///< the camera's position
-  Eigen::Matrix4f view_proj = Eigen::Matrix4f::Identity();   ///< projection * view
-  Eigen::Vector3f light_dir = Eigen::Vector3f::UnitZ();      ///< the sun's direction (pointing down)
-  Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();    ///< the shadow map's projection * view
-  float light_radius = 1.0f;                                 ///< half the shadow map's side, m
-  std::array<std::vector<Instance>, kRenderGroups> groups;   ///< instances per mesh group
-  bool ground = false;                                       ///< draw the ground plane
-  bool shadows = false;                                      ///< run the shadow pass
+  Eigen::Vector3f eye = Eigen::Vector3f::Zero();            ///< the camera's position
+  Eigen::Matrix4f view_proj = Eigen::Matrix4f::Identity();  ///< projection * view
+  Eigen::Vector3f light_dir = Eigen::Vector3f::UnitZ();     ///< the sun's direction (pointing down)
+  Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();   ///< the shadow map's projection * view
+  float light_radius = 1.0f;                                ///< half the shadow map's side, m
+  std::array<std::vector<Instance>, kRenderGroups> groups;  ///< instances per mesh group
+  bool ground = false;                                      ///< draw the ground plane
+  bool shadows = false;                                     ///< run the shadow pass
   /// The rectangle of the ground (x0, y0, x1, y1, m) that can be in a drone's shadow; empty
   /// (x1 < x0) without shadows. Outside it the shadow lookup would return 1 exactly.
   Eigen::Vector4f shadow_footprint{1.0f, 1.0f, -1.0f, -1.0f};
-  std::vector<LineBatch> lines;                              ///< trails, waypoint paths, the wind and push arrows
-  std::vector<Label> labels;                                 ///< the wind arrow's, the targets', the pushes'
+  std::vector<LineBatch> lines;  ///< trails, waypoint paths, the wind and push arrows
+  std::vector<Label> labels;     ///< the wind arrow's, the targets', the pushes'
   /// Drones whose arm spans under kMarkerPixels on screen (specks): the window rings them.
   std::vector<Label> markers;
 };
@@ -84,7 +84,6 @@ inline constexpr float kPushArrowPerWeight = 0.5f;
 /// leaves its motors and propellers out of the shadow pass.
 inline constexpr double kShadowDetailTexels = 3.0;
 
-RenderList build_render_list(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look,
-                             const RenderListOptions& options);
+RenderList build_render_list(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look, const RenderListOptions& options);
 
 }  // namespace dronesim

@@ -16,14 +16,12 @@
 #include <cstring>
 #include <stdexcept>
 
-
 namespace dronesim {
 namespace {
 
 using Mat4 = Eigen::Matrix4f;
 using Vec3 = Eigen::Vector3f;
 using namespace shaders;
-
 
 /// Throws with the info log when a shader did not compile or a program did not link.
 template <typename GetIv, typename GetLog>
@@ -80,8 +78,7 @@ MeshGpu upload_mesh(const std::vector<float>& data) {
 /// Loads every mesh of a file into one flat-shaded vertex buffer (position, normal).
 MeshGpu load_mesh(const std::string& path) {
   Assimp::Importer importer;
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_GenNormals | aiProcess_JoinIdenticalVertices);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_GenNormals | aiProcess_JoinIdenticalVertices);
   if (!scene || !scene->mNumMeshes) throw std::runtime_error("cannot load mesh " + path + ": " + importer.GetErrorString());
   std::vector<float> data;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
@@ -109,8 +106,7 @@ struct Renderer::Gpu {
   GLuint empty_vao = 0, line_vao = 0, line_vbo = 0, instance_vbo = 0, ground_vao = 0, ground_vbo = 0;
   MeshGpu body, arm, motor, prop, star;
   // Uniform locations, looked up once.
-  GLint mesh_view_proj = -1, mesh_light_vp = -1, mesh_light_dir = -1, mesh_eye = -1, mesh_shadows = -1,
-        mesh_shadow_map = -1;
+  GLint mesh_view_proj = -1, mesh_light_vp = -1, mesh_light_dir = -1, mesh_eye = -1, mesh_shadows = -1, mesh_shadow_map = -1;
   /// The ground's two variants: [0] without shadows, [1] with the PCF lookup.
   struct GroundProgram {
     GLuint prog = 0;
@@ -119,18 +115,16 @@ struct Renderer::Gpu {
   GLint depth_light_vp = -1, sky_inv_view_proj = -1, line_view_proj = -1, line_color = -1;
 };
 
-std::string default_mesh_dir() {
-  return find_asset("meshes", "");
-}
+std::string default_mesh_dir() { return find_asset("meshes", ""); }
 
-Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir)
-    : options_(options), gpu_(std::make_unique<Gpu>()) {
+Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir) : options_(options), gpu_(std::make_unique<Gpu>()) {
   Gpu& g = *gpu_;
   make_framebuffer();
 
   glGenTextures(1, &g.shadow_tex);
   glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, options_.shadow_size, options_.shadow_size, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, options_.shadow_size, options_.shadow_size, 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+               nullptr);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -295,9 +289,7 @@ RenderList Renderer::render_list(const Snapshot& snapshot, const Camera& camera,
   return build_render_list(snapshot, camera, look, RenderListOptions{options_.height, options_.shadow_size});
 }
 
-void Renderer::draw(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) {
-  draw(render_list(snapshot, camera, look));
-}
+void Renderer::draw(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) { draw(render_list(snapshot, camera, look)); }
 
 void Renderer::draw(const RenderList& list) {
   Gpu& g = *gpu_;
@@ -384,7 +376,8 @@ void Renderer::draw(const RenderList& list) {
   glUniform3fv(g.mesh_eye, 1, eye.data());
   glUniform1i(g.mesh_shadows, list.shadows ? 1 : 0);
   glUniform1i(g.mesh_shadow_map, 0);
-  if (!strchr(skip, 'd')) for (int k = 0; k < kRenderGroups; ++k) draw_group(k);
+  if (!strchr(skip, 'd'))
+    for (int k = 0; k < kRenderGroups; ++k) draw_group(k);
 
   // The sky last, behind everything: its fragments run only where the depth buffer is empty.
   glUseProgram(g.sky_prog);

@@ -21,8 +21,8 @@
 namespace dronesim {
 
 struct RenderOptions {
-  int width = 640;   ///< pixels
-  int height = 480;  ///< pixels
+  int width = 640;         ///< pixels
+  int height = 480;        ///< pixels
   int shadow_size = 2048;  ///< shadow map, pixels a side (the window uses 1024: llvmpipe fills it every frame)
 };
 

@@ -18,8 +18,7 @@ struct BareWorld {
   Airframe frame;
   Quadrotor quad;
   double dt;
-  BareWorld(const QuadrotorModel& m, const InitialState& init, double g, double dt_)
-      : frame(m), quad(m, frame, init, dt_), dt(dt_) {
+  BareWorld(const QuadrotorModel& m, const InitialState& init, double g, double dt_) : frame(m), quad(m, frame, init, dt_), dt(dt_) {
     world.setGravity(btVector3(0, 0, -g));
     world.addRigidBody(&quad.body());
   }

@@ -40,10 +40,9 @@ inline void expect_matches_golden(const std::string& name, const Image& actual) 
     write_png(base + "_actual.png", actual);
     write_png(base + "_expected.png", expected);
     if (r.same_size) write_png(base + "_diff.png", r.diff);
-    ADD_FAILURE() << name << ": " << r.failing << " pixels (" << 100.0 * r.fail_fraction
-                  << " %) differ; see " << base << "_{actual,expected,diff}.png";
+    ADD_FAILURE() << name << ": " << r.failing << " pixels (" << 100.0 * r.fail_fraction << " %) differ; see " << base
+                  << "_{actual,expected,diff}.png";
   }
 }
-
 
 }  // namespace dronesim::test

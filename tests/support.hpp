@@ -17,8 +17,7 @@ inline std::string source_path(const std::string& rel) { return std::string(DRON
 struct TempDir {
   std::filesystem::path path;
   explicit TempDir(const std::string& tag) {
-    path = std::filesystem::temp_directory_path() /
-           ("dronesim_" + tag + "_" + std::to_string(reinterpret_cast<std::uintptr_t>(this)));
+    path = std::filesystem::temp_directory_path() / ("dronesim_" + tag + "_" + std::to_string(reinterpret_cast<std::uintptr_t>(this)));
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
   }
@@ -58,8 +57,7 @@ RotationState rk4_rotation(RotationState s, const Eigen::Matrix3d& J, TorqueFn t
     const Eigen::Vector3d w = x.tail<3>();
     const Eigen::Quaterniond qd = q * Eigen::Quaterniond(0.0, w.x(), w.y(), w.z());
     Vec7 d;
-    d << 0.5 * qd.w(), 0.5 * qd.x(), 0.5 * qd.y(), 0.5 * qd.z(),
-        J_inv * (torque(q.normalized(), w) - w.cross(J * w));
+    d << 0.5 * qd.w(), 0.5 * qd.x(), 0.5 * qd.y(), 0.5 * qd.z(), J_inv * (torque(q.normalized(), w) - w.cross(J * w));
     return d;
   };
   Vec7 x;

@@ -72,9 +72,9 @@ TEST(Accuracy, TorqueFreeTumbleConvergesAtFirstOrder) {
   // THEN Euler's equations by RK4 at 0.1 ms give the reference attitude
   test::RotationState ref;
   ref.w = w0;
-  ref = test::rk4_rotation(ref, m->inertia.asDiagonal(), [](const Eigen::Quaterniond&, const Eigen::Vector3d&) {
-    return Eigen::Vector3d::Zero();
-  }, 1e-4, static_cast<int>(T / 1e-4));
+  ref = test::rk4_rotation(
+      ref, m->inertia.asDiagonal(), [](const Eigen::Quaterniond&, const Eigen::Vector3d&) { return Eigen::Vector3d::Zero(); }, 1e-4,
+      static_cast<int>(T / 1e-4));
   double err[4], energy_loss[4];
   std::printf("torque-free tumble 10 s (attitude error deg, kinetic energy lost %%):");
   for (int k = 0; k < 4; ++k) {
@@ -107,12 +107,16 @@ struct ReferenceFlight {
   std::unique_ptr<ctrl::Controller> controller;
   Mixer mixer;
   ctrl::State x;
-  Eigen::Vector4d w;     // rotor speeds, rad/s
+  Eigen::Vector4d w;  // rotor speeds, rad/s
   double g;
 
   ReferenceFlight(const QuadrotorModel& model, const ctrl::State& x0, double gravity)
-      : m(model), controller(ctrl::make_controller(model.controller, model.vehicle(gravity))), mixer(model.mixer()),
-        x(x0), w(Eigen::Vector4d::Constant(model.hover_speed(gravity))), g(gravity) {}
+      : m(model),
+        controller(ctrl::make_controller(model.controller, model.vehicle(gravity))),
+        mixer(model.mixer()),
+        x(x0),
+        w(Eigen::Vector4d::Constant(model.hover_speed(gravity))),
+        g(gravity) {}
 
   using Vec13 = Eigen::Matrix<double, 13, 1>;
   Vec13 deriv(const Vec13& s, const Eigen::Vector4d& speeds) const {
@@ -236,9 +240,12 @@ TEST(Accuracy, GyroscopicRotorTorqueAgainstRk4) {
   const double J_r = m->rotor_inertia;
   test::RotationState ref;
   ref.w = w0;
-  ref = test::rk4_rotation(ref, m->inertia.asDiagonal(), [&](const Eigen::Quaterniond&, const Eigen::Vector3d& w) {
-    return Eigen::Vector3d(J_r * spin_sum * w.cross(Eigen::Vector3d::UnitZ()));
-  }, 1e-4, static_cast<int>(T / 1e-4));
+  ref = test::rk4_rotation(
+      ref, m->inertia.asDiagonal(),
+      [&](const Eigen::Quaterniond&, const Eigen::Vector3d& w) {
+        return Eigen::Vector3d(J_r * spin_sum * w.cross(Eigen::Vector3d::UnitZ()));
+      },
+      1e-4, static_cast<int>(T / 1e-4));
   // (the precession turns the rate by J_r |sum| / J_x = 2.4 rad/s: about two turns in 5 s)
   EXPECT_GT(std::abs(ref.w.x() - w0.x()) + std::abs(ref.w.y() - w0.y()), 0.1);
   double err[4];

@@ -15,15 +15,13 @@ using dronesim::test::rk4_rotation;
 using dronesim::test::RotationState;
 
 namespace {
-Eigen::Matrix3d rot(const Eigen::Vector3d& axis, double angle) {
-  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
-}
+Eigen::Matrix3d rot(const Eigen::Vector3d& axis, double angle) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
 }  // namespace
 
 TEST(AttitudeErrors, RollAboutXGivesSineOfTheAngle) {
   // R = Rx(0.3), R_d = I: e_R = 1/2 (R - R^T)^vee = (sin 0.3, 0, 0).
-  const AttitudeErrors e = attitude_errors(rot({1, 0, 0}, 0.3), Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(),
-                                           Eigen::Vector3d::Zero());
+  const AttitudeErrors e =
+      attitude_errors(rot({1, 0, 0}, 0.3), Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
   EXPECT_NEAR(e.e_R.x(), std::sin(0.3), 1e-12);
   EXPECT_NEAR(e.e_R.y(), 0.0, 1e-12);
   EXPECT_NEAR(e.e_R.z(), 0.0, 1e-12);
@@ -31,8 +29,7 @@ TEST(AttitudeErrors, RollAboutXGivesSineOfTheAngle) {
 
 TEST(AttitudeErrors, RelativeYawBetweenTwoHeadings) {
   // R = Rz(1.0), R_d = Rz(0.4): the error is a 0.6 rad yaw, e_R = (0, 0, sin 0.6).
-  const AttitudeErrors e =
-      attitude_errors(rot({0, 0, 1}, 1.0), Eigen::Vector3d::Zero(), rot({0, 0, 1}, 0.4), Eigen::Vector3d::Zero());
+  const AttitudeErrors e = attitude_errors(rot({0, 0, 1}, 1.0), Eigen::Vector3d::Zero(), rot({0, 0, 1}, 0.4), Eigen::Vector3d::Zero());
   EXPECT_NEAR(e.e_R.z(), std::sin(0.6), 1e-12);
   EXPECT_NEAR(e.e_R.head<2>().norm(), 0.0, 1e-12);
 }
@@ -53,8 +50,7 @@ TEST(AttitudeErrors, RateErrorSubtractsTheDesiredRateInTheBodyFrame) {
   const AttitudeErrors same = attitude_errors(R, {1, 2, 3}, R, {0, 0, 1});
   EXPECT_NEAR((same.e_w - Eigen::Vector3d(1, 2, 2)).norm(), 0.0, 1e-12);
   // R = Rz(pi/2) R_d: the desired rate about desired x appears about body -y.
-  const AttitudeErrors turned = attitude_errors(rot({0, 0, 1}, M_PI / 2), Eigen::Vector3d::Zero(),
-                                                Eigen::Matrix3d::Identity(), {1, 0, 0});
+  const AttitudeErrors turned = attitude_errors(rot({0, 0, 1}, M_PI / 2), Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), {1, 0, 0});
   EXPECT_NEAR((turned.e_w - Eigen::Vector3d(0, 1, 0)).norm(), 0.0, 1e-12);
 }
 
@@ -108,8 +104,7 @@ TEST(GeometricAttitude, ConvergesFromManyAttitudePairs) {
         s = rk4_rotation(
             s, J,
             [&](const Eigen::Quaterniond& q, const Eigen::Vector3d& w) {
-              return geometric_torque(gains, J, q.toRotationMatrix(), w, R_d, Eigen::Vector3d::Zero(),
-                                      Eigen::Vector3d::Zero());
+              return geometric_torque(gains, J, q.toRotationMatrix(), w, R_d, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
             },
             0.002, 4000);
         worst = std::max(worst, rotation_angle(s.q.toRotationMatrix(), R_d));

@@ -27,9 +27,8 @@ Result run_cli(const std::string& args, const std::string& dir) {
 
 TEST(Cli, RunWritesTelemetryAndSummaryAsDesigned) {
   dronesim::test::TempDir dir("cli_run");
-  const Result r = run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 2 --out " +
-                                dir.str() + "/out",
-                            dir.str());
+  const Result r =
+      run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 2 --out " + dir.str() + "/out", dir.str());
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = dronesim::test::read_file(dir.str() + "/out/telemetry.csv");
   EXPECT_EQ(csv.rfind("t,drone,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,x_ref,y_ref,z_ref,w1,w2,w3,w4", 0), 0u);
@@ -41,8 +40,8 @@ TEST(Cli, RunWritesTelemetryAndSummaryAsDesigned) {
   }
   EXPECT_DOUBLE_EQ(j["sim_time_s"].get<double>(), 2.0);
   ASSERT_EQ(j["drones"].size(), 2u);
-  for (const char* key : {"name", "final_position", "final_error_m", "rms_error_m", "max_error_m", "overshoot_pct",
-                          "settling_time_s", "steady_state_error_m", "crashed", "collisions"}) {
+  for (const char* key : {"name", "final_position", "final_error_m", "rms_error_m", "max_error_m", "overshoot_pct", "settling_time_s",
+                          "steady_state_error_m", "crashed", "collisions"}) {
     EXPECT_TRUE(j["drones"][0].contains(key)) << key;
   }
   // Nothing temporary left behind.
@@ -54,8 +53,9 @@ TEST(Cli, BadSceneIsOneLineAndExitStatusTwoAndNoOutput) {
   const std::string scene = dir.write("bad.yaml", "name: bad\ndrones:\n  - {name: a, model: seed_quad, position: [0, 0, 1], mass: 3}\n");
   const Result r = run_cli("run " + scene + " --out " + dir.str() + "/out", dir.str());
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err, scene + ":3:54: drones[0].mass: unknown key (expected one of: angular_velocity, color, controller, "
-                           "ground_effect, model, name, orientation, position, rotor_speed, rpy, target, trajectory, velocity, yaw)\n");
+  EXPECT_EQ(r.err, scene +
+                       ":3:54: drones[0].mass: unknown key (expected one of: angular_velocity, color, controller, "
+                       "ground_effect, model, name, orientation, position, rotor_speed, rpy, target, trajectory, velocity, yaw)\n");
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/out"));
 }
 
@@ -77,9 +77,8 @@ TEST(Cli, UnwritableOutputIsARunTimeFailureWithNoPartialFile) {
   dronesim::test::TempDir dir("cli_unwritable");
   // A regular file where the output directory should be: cannot be created (root or not).
   dir.write("blocker", "x");
-  const Result r = run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 0.1 --out " +
-                                dir.str() + "/blocker/out",
-                            dir.str());
+  const Result r = run_cli(
+      "run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 0.1 --out " + dir.str() + "/blocker/out", dir.str());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("dronesim: error:"), std::string::npos) << r.err;
 }
@@ -87,9 +86,8 @@ TEST(Cli, UnwritableOutputIsARunTimeFailureWithNoPartialFile) {
 TEST(Cli, FramesAreWrittenAndVideoWithoutFfmpegIsAClearError) {
   dronesim::test::TempDir dir("cli_frames");
   const std::string scene = dronesim::test::source_path("scenes/default.yaml");
-  const Result r = run_cli("run " + scene + " --duration 0.2 --fps 10 --size 160x120 --frames " + dir.str() +
-                               "/frames --out " + dir.str() + "/out",
-                           dir.str());
+  const Result r = run_cli(
+      "run " + scene + " --duration 0.2 --fps 10 --size 160x120 --frames " + dir.str() + "/frames --out " + dir.str() + "/out", dir.str());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("OpenGL through"), std::string::npos) << r.err;  // vendor, renderer, version logged
   EXPECT_TRUE(std::filesystem::exists(dir.str() + "/frames/frame_000000.png"));
@@ -97,8 +95,8 @@ TEST(Cli, FramesAreWrittenAndVideoWithoutFfmpegIsAClearError) {
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/frames/frame_000003.png"));
   // No ffmpeg on an empty PATH: one clear line, status 1, no video file.
   const std::string video = dir.str() + "/v.mp4";
-  const std::string cmd = "PATH=/nonexistent " + std::string(DRONESIM_BINARY) + " run " + scene +
-                          " --duration 0.2 --video " + video + " --out " + dir.str() + "/out3 2>" + dir.str() + "/e.txt";
+  const std::string cmd = "PATH=/nonexistent " + std::string(DRONESIM_BINARY) + " run " + scene + " --duration 0.2 --video " + video +
+                          " --out " + dir.str() + "/out3 2>" + dir.str() + "/e.txt";
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(WEXITSTATUS(rc), 1);
   EXPECT_NE(dronesim::test::read_file(dir.str() + "/e.txt").find("--video needs ffmpeg"), std::string::npos);
@@ -133,8 +131,8 @@ TEST(Cli, VideoFramesArePipedToFfmpegAndTheFileAppearsWhole) {
   std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
   const std::string video = dir.str() + "/clip.mp4";
   const std::string cmd = "PATH=" + dir.str() + ":/usr/bin:/bin " + std::string(DRONESIM_BINARY) + " run " +
-                          dronesim::test::source_path("scenes/default.yaml") + " --duration 0.5 --fps 10 --size 64x48 --video " +
-                          video + " --out " + dir.str() + "/out 2>" + dir.str() + "/e.txt";
+                          dronesim::test::source_path("scenes/default.yaml") + " --duration 0.5 --fps 10 --size 64x48 --video " + video +
+                          " --out " + dir.str() + "/out 2>" + dir.str() + "/e.txt";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << dronesim::test::read_file(dir.str() + "/e.txt");
   // Frames at t = 0, 0.1, ..., 0.5: six frames of 64 x 48 RGB.
   EXPECT_EQ(std::filesystem::file_size(video), 6u * 64 * 48 * 3);
@@ -144,8 +142,8 @@ TEST(Cli, VideoFramesArePipedToFfmpegAndTheFileAppearsWhole) {
 TEST(Cli, AnalyzeReportsTheLessonsAltitudeAxisAsJsonAndRejectsBadMatrices) {
   dronesim::test::TempDir dir("cli_analyze");
   const std::string json_file = dir.str() + "/a.json";
-  const std::string cmd = std::string(DRONESIM_BINARY) + " analyze " +
-                          dronesim::test::source_path("scenes/analysis/altitude_axis.yaml") + " --json > " + json_file;
+  const std::string cmd = std::string(DRONESIM_BINARY) + " analyze " + dronesim::test::source_path("scenes/analysis/altitude_axis.yaml") +
+                          " --json > " + json_file;
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const auto j = nlohmann::json::parse(dronesim::test::read_file(json_file));
   EXPECT_EQ(j["open_loop"]["stability"], "marginally stable");
@@ -163,8 +161,8 @@ TEST(Cli, AnalyzeReportsTheLessonsAltitudeAxisAsJsonAndRejectsBadMatrices) {
 
 TEST(Cli, GuiWithoutADisplayIsOneLineAndExitStatusOne) {
   dronesim::test::TempDir dir("cli_gui");
-  const std::string cmd = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(DRONESIM_BINARY) +
-                          " gui --max-frames 2 >/dev/null 2>" + dir.str() + "/err.txt";
+  const std::string cmd =
+      "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(DRONESIM_BINARY) + " gui --max-frames 2 >/dev/null 2>" + dir.str() + "/err.txt";
   const int rc = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 1);
@@ -193,10 +191,10 @@ namespace {
 
 struct Hostile {
   const char* name;
-  std::string scene;      ///< scene text, written as s.yaml ("" = the default scene file)
-  std::string args;       ///< after the command
-  std::string expect;     ///< in the one error line
-  std::string model = {}; ///< written beside the scene as m.yaml
+  std::string scene;       ///< scene text, written as s.yaml ("" = the default scene file)
+  std::string args;        ///< after the command
+  std::string expect;      ///< in the one error line
+  std::string model = {};  ///< written beside the scene as m.yaml
   /// {scene}: the scene's path, {out}: an output folder, {dir}: the test's folder.
   std::string command = "run {scene} --out {out}";
 };
@@ -279,12 +277,15 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"MissingScene", "", "", "file: cannot read", {}, "run {dir}/nope.yaml --out {out}"},
         Hostile{"MissingReplay", "", "--replay {dir}/nope.jsonl", "file: cannot read"},
         // Silently wrong values: every float-to-integer conversion is range-checked.
-        Hostile{"EventAtHugeTime", kGood + "events:\n  - {t: 1e300, drone: d0, target: [0, 0, 2]}\n", "", "events[0].t: later than the limit"},
-        Hostile{"EventAtNegativeTime", kGood + "events:\n  - {t: -1, drone: d0, target: [0, 0, 2]}\n", "", "events[0].t: must not be negative"},
+        Hostile{"EventAtHugeTime", kGood + "events:\n  - {t: 1e300, drone: d0, target: [0, 0, 2]}\n", "",
+                "events[0].t: later than the limit"},
+        Hostile{"EventAtNegativeTime", kGood + "events:\n  - {t: -1, drone: d0, target: [0, 0, 2]}\n", "",
+                "events[0].t: must not be negative"},
         Hostile{"HugePush", kGood + "events:\n  - {t: 0.5, drone: d0, push: {force: [1, 0, 0], duration: 1e300}}\n", "",
                 "push.duration: longer than the limit"},
         Hostile{"HugeDuration", "duration: 1e300\n" + kGood.substr(kGood.find('\n') + 1).substr(12), "", "duration: longer than the limit"},
-        Hostile{"TicksOverTheLimit", replaced(kGood, "duration: 1", "duration: 1e10"), "", "duration: longer than the limit of 1e12 physics ticks"},
+        Hostile{"TicksOverTheLimit", replaced(kGood, "duration: 1", "duration: 1e10"), "",
+                "duration: longer than the limit of 1e12 physics ticks"},
         Hostile{"FractionalSeed", kGood + "seed: 1.5\n", "", "seed: must be a whole number"},
         Hostile{"HugeSeed", kGood + "seed: 1e30\n", "", "seed: must be a whole number"},
         Hostile{"NegativeSeed", kGood + "seed: -1\n", "", "seed: must not be negative"},
@@ -310,7 +311,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "duration: expected a number, got the quoted string '10'"},
         Hostile{"QuotedNumberInAVector", "name: q\ndrones:\n  - {name: d0, model: seed_quad, position: [0, '0', 1]}\n", "",
                 "drones[0].position[1]: expected a number, got the quoted string '0'"},
-        Hostile{"QuotedNumberInAModel", kUsesModel, "", "mass: expected a number, got the quoted string", seed_quad_with("mass: 1.0 ", "mass: \"1.0\" ")},
+        Hostile{"QuotedNumberInAModel", kUsesModel, "", "mass: expected a number, got the quoted string",
+                seed_quad_with("mass: 1.0 ", "mass: \"1.0\" ")},
         Hostile{"UnknownTopLevelKey", kGood + "wrold: {}\n", "", "wrold: unknown key"},
         Hostile{"UnknownModel", "name: q\ndrones:\n  - {name: d0, model: nosuch, position: [0, 0, 1]}\n", "", "drones[0].model"},
         Hostile{"EventForAnUnknownDrone", kGood + "events:\n  - {t: 0.5, drone: nope, target: [0, 0, 2]}\n", "", "events[0].drone"},
@@ -336,7 +338,8 @@ INSTANTIATE_TEST_SUITE_P(
         // Error lines stay one line: echoed text is escaped.
         Hostile{"EchoedKeyWithNewline", "name: q\n\"bad\\nkey\": 1\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
                 "bad\\nkey: unknown key"},
-        Hostile{"EchoedKeyWithNulThenNewline", "name: q\n\"bad\\0\\nkey\": 1\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
+        Hostile{"EchoedKeyWithNulThenNewline",
+                "name: q\n\"bad\\0\\nkey\": 1\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
                 "bad\\x00\\nkey: unknown key"},
         Hostile{"EchoedValueWithNewline", "name: q\ndrones:\n  - {name: d0, model: \"seed\\nquad\", position: [0, 0, 1]}\n", "",
                 "seed\\nquad"},
@@ -344,17 +347,26 @@ INSTANTIATE_TEST_SUITE_P(
         // Path escape.
         Hostile{"SceneNameEscapesOut", "name: ../../x\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
                 "name: must be a plain file name"},
-        Hostile{"SceneNameDotDot", "name: ..\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "", "name: must be a plain file name"},
-        Hostile{"SceneNameAbsolute", "name: /etc\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "", "name: must be a plain file name"},
+        Hostile{"SceneNameDotDot", "name: ..\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
+                "name: must be a plain file name"},
+        Hostile{"SceneNameAbsolute", "name: /etc\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
+                "name: must be a plain file name"},
         Hostile{"EmptyOutFlag", "", "", "--out: must not be empty", {}, "run {scene} --out ''"},
         // Runaway cost: estimated before starting, against limits a flag raises.
-        Hostile{"WorkOverTheBudget", replaced(kGood, "duration: 1", "duration: 1e8"), "", "1 drones for 1e+11 ticks is 1e+11 drone-ticks (about 14 h at 0.5 us each), over the limit of 1e+10; raise it with --max-work"},
-        Hostile{"WorkOverALoweredBudget", "", "--max-work 1000", "drones: 2 drones for 8000 ticks is 16000 drone-ticks (about 1 s at 0.5 us each), over the limit of 1000"},
+        Hostile{
+            "WorkOverTheBudget", replaced(kGood, "duration: 1", "duration: 1e8"), "",
+            "1 drones for 1e+11 ticks is 1e+11 drone-ticks (about 14 h at 0.5 us each), over the limit of 1e+10; raise it with --max-work"},
+        Hostile{"WorkOverALoweredBudget", "", "--max-work 1000",
+                "drones: 2 drones for 8000 ticks is 16000 drone-ticks (about 1 s at 0.5 us each), over the limit of 1000"},
         Hostile{"MemoryOverALoweredBudget", "", "--max-memory 1e6", "raise it with --max-memory"},
         Hostile{"TelemetryOverALoweredBudget", "", "--max-output 1000", "lower world.log_hz or raise the limit with --max-output"},
         Hostile{"BudgetFlagNotPositive", "", "--max-work -5", "--max-work: must be a positive number"},
-        Hostile{"TuneOverTheBudget", replaced(kGood, "duration: 1", "duration: 1\nworld: {physics_hz: 1e6}"), "--max-work 1e8",
-                "raise it with --max-work", {}, "tune {scene}"},
+        Hostile{"TuneOverTheBudget",
+                replaced(kGood, "duration: 1", "duration: 1\nworld: {physics_hz: 1e6}"),
+                "--max-work 1e8",
+                "raise it with --max-work",
+                {},
+                "tune {scene}"},
         // Command-line numbers and words.
         Hostile{"SizeFlagOverflow", "", "--frames x --size 4294967312x4294967312", "--size: expected WxH"},
         Hostile{"SizeFlagJunk", "", "--frames x --size 64x64junk", "--size: expected WxH"},
@@ -374,7 +386,11 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"TuneUnknownDrone", "", "", "--drone: no drone named 'nope'", {}, "tune {scene} --drone nope"},
         Hostile{"TuneBadAxis", "", "", "--axis: expected x, y or z", {}, "tune {scene} --axis w"},
         // analyze: weights and systems.
-        Hostile{"AnalyzeNegativeWeight", "", "", "--q: state weights must be finite and not negative", {},
+        Hostile{"AnalyzeNegativeWeight",
+                "",
+                "",
+                "--q: state weights must be finite and not negative",
+                {},
                 "analyze seed_quad --q 1 1 1 1 1 1 1 1 1 1 1 -1"},
         Hostile{"AnalyzeNaNWeight", "", "", "--q: state weights must be finite", {}, "analyze seed_quad --q 1 1 1 1 1 1 1 1 1 1 1 nan"},
         Hostile{"AnalyzeZeroInputWeights", "", "", "--r: input weights must be finite and positive", {}, "analyze seed_quad --r 0 0 0 0"},
@@ -391,10 +407,9 @@ TEST(Cli, InterruptWritesCompleteFilesAndExits128PlusTheSignal) {
   for (const auto& [sig, code] : {std::pair<const char*, int>{"INT", 130}, std::pair<const char*, int>{"TERM", 143}}) {
     dronesim::test::TempDir dir("interrupt");
     // GIVEN a run that would take about half a minute
-    const std::string cmd = "sh -c '" + std::string(DRONESIM_BINARY) + " run " +
-                            dronesim::test::source_path("scenes/default.yaml") + " --duration 10000 --out " + dir.str() +
-                            "/o >/dev/null 2>" + dir.str() + "/err.txt & pid=$!; sleep 1; kill -" + sig +
-                            " $pid; wait $pid; exit $?'";
+    const std::string cmd = "sh -c '" + std::string(DRONESIM_BINARY) + " run " + dronesim::test::source_path("scenes/default.yaml") +
+                            " --duration 10000 --out " + dir.str() + "/o >/dev/null 2>" + dir.str() + "/err.txt & pid=$!; sleep 1; kill -" +
+                            sig + " $pid; wait $pid; exit $?'";
     // WHEN it gets the signal after 1 s
     const int rc = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(rc));
@@ -416,8 +431,8 @@ TEST(Cli, InterruptWritesCompleteFilesAndExits128PlusTheSignal) {
 
 TEST(Cli, AnalyzeWeightsAreCheckedLikeFlags) {
   dronesim::test::TempDir dir("analyze_weights");
-  for (const std::string& args : {std::string("--q -1 1 1 1 1 1 1 1 1 1 1 1"), std::string("--q nan 1 1 1 1 1 1 1 1 1 1 1"),
-                                  std::string("--r 0 0 0 0")}) {
+  for (const std::string& args :
+       {std::string("--q -1 1 1 1 1 1 1 1 1 1 1 1"), std::string("--q nan 1 1 1 1 1 1 1 1 1 1 1"), std::string("--r 0 0 0 0")}) {
     const Result r = run_cli("analyze seed_quad " + args, dir.str());
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -429,8 +444,8 @@ TEST(Cli, SummaryAndTelemetryAreWrittenBothOrNeither) {
   // GIVEN an output folder where summary.json cannot be written (a directory is in its way)
   dronesim::test::TempDir dir("both_or_neither");
   std::filesystem::create_directories(dir.str() + "/o/summary.json.tmp");
-  const Result r = run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 0.5 --out " + dir.str() + "/o",
-                           dir.str());
+  const Result r =
+      run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 0.5 --out " + dir.str() + "/o", dir.str());
   // THEN the run fails at run time, and no telemetry.csv is left looking complete
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/o/telemetry.csv"));

@@ -149,7 +149,7 @@ TEST(ClosedLoop, PidStepReportsItsMetrics) {
   ASSERT_EQ(r.drones.size(), 1u);
   const DroneSummary& d = r.drones[0];
   EXPECT_NEAR(d.step_time_s, 1.0, 1e-9);
-  EXPECT_GT(d.step.overshoot_pct, 1.0);   // an integrator zero: some overshoot
+  EXPECT_GT(d.step.overshoot_pct, 1.0);  // an integrator zero: some overshoot
   EXPECT_LT(d.step.overshoot_pct, 40.0);
   EXPECT_GT(d.step.rise_time_s, 0.1);
   EXPECT_LT(d.step.rise_time_s, 2.0);
@@ -278,9 +278,9 @@ TEST(ClosedLoop, FeedForwardTracksTheFigureEightFarBetter) {
     const char* model;
     double amplitude;
   };
-  for (const Variant& v : {Variant{"cascaded", ctrl::ControllerType::cascaded, "seed_quad", 2.0},
-                           Variant{"lqr", ctrl::ControllerType::lqr, "seed_quad", 2.0},
-                           Variant{"crazyflie", ctrl::ControllerType::cascaded, "crazyflie", 1.0}}) {
+  for (const Variant& v :
+       {Variant{"cascaded", ctrl::ControllerType::cascaded, "seed_quad", 2.0}, Variant{"lqr", ctrl::ControllerType::lqr, "seed_quad", 2.0},
+        Variant{"crazyflie", ctrl::ControllerType::cascaded, "crazyflie", 1.0}}) {
     Scene s = lesson("figure8");
     for (DroneDesc& d : s.drones) {
       if (std::string(v.model) != d.model->name) {
@@ -315,8 +315,8 @@ TEST(ClosedLoop, ATrajectoryEventTakesOverAndATargetEventEndsIt) {
   path.tick = 1000;
   path.kind = EventDesc::Kind::trajectory;
   TrajectoryDesc tr;
-  tr.shape = ctrl::make_path({d.init.p_W, d.init.p_W + Eigen::Vector3d(1, 1, 0.5), d.init.p_W + Eigen::Vector3d(2, 0, 0)},
-                             {0.0, 2.5, 5.0}, 4);
+  tr.shape =
+      ctrl::make_path({d.init.p_W, d.init.p_W + Eigen::Vector3d(1, 1, 0.5), d.init.p_W + Eigen::Vector3d(2, 0, 0)}, {0.0, 2.5, 5.0}, 4);
   tr.start = 1.0;
   path.trajectory = std::make_shared<const TrajectoryDesc>(tr);
   EventDesc hold;
@@ -354,7 +354,7 @@ TEST(Swarm, TheCircleFormationTurnsAsOneWithoutCollisions) {
   // In phase, so the slots' 1.2 m spacing holds to within the tracking error.
   expect_safe(r, 1.1);
   for (const DroneSummary& d : r.drones) {
-    EXPECT_LT(d.tracking.rms_error, 0.1) << d.name;   // 0.4 m circles, fed forward
+    EXPECT_LT(d.tracking.rms_error, 0.1) << d.name;  // 0.4 m circles, fed forward
     EXPECT_LT(d.tracking.final_error, 0.03) << d.name;
   }
   const auto j = to_json(r);
@@ -438,8 +438,8 @@ events:
   World w(s, 0);
   const auto moved = [&](int i) { return (w.drone(i).quad->state().p_W - s.drones[i].init.p_W).norm(); };
   while (w.time() < 3.0 - 1e-9) w.step();
-  EXPECT_GT(moved(0), 0.01);   // a second into the gust
-  EXPECT_LT(moved(1), 1e-3);   // still ahead of the front, in still air: hover settling only (59 um)
+  EXPECT_GT(moved(0), 0.01);  // a second into the gust
+  EXPECT_LT(moved(1), 1e-3);  // still ahead of the front, in still air: hover settling only (59 um)
   while (w.time() < 5.0 - 1e-9) w.step();
   EXPECT_GT(moved(1), 0.01);
 }

@@ -22,8 +22,8 @@ struct Case {
 Scene make(const Case& c, const std::string& event, bool wind) {
   test::TempDir dir("quality");
   return load_scene(dir.write("s.yaml", "name: q\nduration: 12\nworld: {physics_hz: 1000, wind: {velocity: [0, " +
-                                            std::string(wind ? "1.5" : "0") + ", 0]}}\ndrones:\n  - {name: d, model: " +
-                                            c.model + ", position: [0, 0, 2]}\nevents:\n  - " + event + "\n"));
+                                            std::string(wind ? "1.5" : "0") + ", 0]}}\ndrones:\n  - {name: d, model: " + c.model +
+                                            ", position: [0, 0, 2]}\nevents:\n  - " + event + "\n"));
 }
 
 /// Flies the scene; returns the summary and the position error at time t_probe.
@@ -117,14 +117,14 @@ TEST_P(FlightQuality, FarLateralMovesHoldAltitude) {
   for (const char* step : {"{t: 5.0, drone: d, target: [4, 0, 2]}", "{t: 5.0, drone: d, target: [2.545584, 2.545584, 2]}"}) {
     for (bool wind : {false, true}) {
       test::TempDir dir("altitude");
-      const Scene s = load_scene(dir.write(
-          "s.yaml", std::string("name: q\nduration: 12\nworld: {physics_hz: 1000, wind: {velocity: [0, ") +
-                        (wind ? "1.5" : "0") + ", 0], turbulence: " + (wind ? "0.2" : "0") +
-                        "}}\ndrones:\n  - {name: d, model: " + c.model + ", position: [0, 0, 2]}\nevents:\n  - " + step + "\n"));
+      const Scene s = load_scene(dir.write("s.yaml", std::string("name: q\nduration: 12\nworld: {physics_hz: 1000, wind: {velocity: [0, ") +
+                                                         (wind ? "1.5" : "0") + ", 0], turbulence: " + (wind ? "0.2" : "0") +
+                                                         "}}\ndrones:\n  - {name: d, model: " + c.model +
+                                                         ", position: [0, 0, 2]}\nevents:\n  - " + step + "\n"));
       const Excursion e = fly_tracking_altitude(s, 5.0, 9.0);
       SCOPED_TRACE(c.model + " " + step + (wind ? " in wind" : " calm"));
-      std::printf("%s %s %s: max |z - z_ref| %.2f cm, overshoot %.2f %%, settling %.2f s\n", c.model.c_str(), step,
-                  wind ? "wind" : "calm", 100.0 * e.max_dz, e.summary.step.overshoot_pct, e.summary.step.settling_time_s);
+      std::printf("%s %s %s: max |z - z_ref| %.2f cm, overshoot %.2f %%, settling %.2f s\n", c.model.c_str(), step, wind ? "wind" : "calm",
+                  100.0 * e.max_dz, e.summary.step.overshoot_pct, e.summary.step.settling_time_s);
       EXPECT_FALSE(e.summary.crashed);
       EXPECT_LE(e.max_dz, 0.05);
       EXPECT_GT(e.summary.tracking.max_error, 3.5);  // the move happened
@@ -168,8 +168,9 @@ TEST_P(CrazyflieMotorLag, DefaultGainsMeetTheTargetsAcrossThePublishedRange) {
   EXPECT_LE(error_3s_after, 0.02);
 }
 
-INSTANTIATE_TEST_SUITE_P(PublishedTimeConstants, CrazyflieMotorLag, ::testing::Values(0.0125, 0.025, 0.072),
-                         [](const auto& param_info) { return "tau_" + std::to_string(static_cast<int>(param_info.param * 1e4 + 0.5)) + "_tenth_ms"; });
+INSTANTIATE_TEST_SUITE_P(PublishedTimeConstants, CrazyflieMotorLag, ::testing::Values(0.0125, 0.025, 0.072), [](const auto& param_info) {
+  return "tau_" + std::to_string(static_cast<int>(param_info.param * 1e4 + 0.5)) + "_tenth_ms";
+});
 
 TEST(ClickDemo, AFarClickDoesNotBalloon) {
   // GIVEN the click demo (its breeze and gusts included) with a scripted click at t = 1 s on the
@@ -206,7 +207,8 @@ TEST(LqrFlight, FarMoveIsFlownAtItsAltitude) {
   for (const char* model : {"seed_quad", "crazyflie"}) {
     test::TempDir dir("lqrfar");
     const Scene s = load_scene(dir.write("s.yaml", std::string("name: q\nduration: 10\nworld: {physics_hz: 1000}\ndrones:\n"
-                                                               "  - {name: d, model: ") + model +
+                                                               "  - {name: d, model: ") +
+                                                       model +
                                                        ", position: [0, 0, 2], controller: {type: lqr}}\n"
                                                        "events:\n  - {t: 1.0, drone: d, target: [4, 0, 2]}\n"));
     const Excursion e = fly_tracking_altitude(s, 1.0, 5.0);

@@ -79,8 +79,8 @@ TEST(Golden, FrameWithThePanelOpen) {
 TEST(Cli, GuiOverlayFramesShowThePanel) {
   test::TempDir dir("overlay");
   const std::string cmd = std::string(DRONESIM_BINARY) + " run " + test::source_path("tests/scenes/render_panel.yaml") +
-                          " --duration 0.2 --fps 10 --size 800x500 --gui-overlay --frames " + dir.str() + "/f --out " +
-                          dir.str() + "/o 2>/dev/null";
+                          " --duration 0.2 --fps 10 --size 800x500 --gui-overlay --frames " + dir.str() + "/f --out " + dir.str() +
+                          "/o 2>/dev/null";
   ASSERT_EQ(shell(cmd), 0);
   const Image first = read_png(dir.str() + "/f/frame_000002.png");
   // The panel is the dark strip at the right: its pixels are much darker than sky or ground.
@@ -118,7 +118,10 @@ TEST(Window, ScaledViewStillFillsTheWindow) {
   ASSERT_EQ(img.width, 1280);
   // The view's sky at the top left and the ground along the bottom (right of the plots window)
   // are both drawn (not the window's dark clear colour): the half-size image reached the whole view.
-  const auto brightness = [&](int x, int y) { const auto* p = img.at(x, y); return p[0] + p[1] + p[2]; };
+  const auto brightness = [&](int x, int y) {
+    const auto* p = img.at(x, y);
+    return p[0] + p[1] + p[2];
+  };
   EXPECT_GT(brightness(10, 10), 300);
   EXPECT_GT(brightness(500, 790), 300);
   EXPECT_GT(brightness(850, 790), 300);
@@ -135,9 +138,9 @@ TEST(Window, SigintAndSigtermCompleteTheFiles) {
     SCOPED_TRACE(name);
     test::TempDir dir(std::string("window_sig") + name);
     const std::string out = dir.str() + "/out";
-    const std::string script = dir.write("go.sh", std::string(DRONESIM_BINARY) + " gui --out " + out + " > " + dir.str() +
-                                                      "/log.txt 2>&1 &\npid=$!\nsleep 4\nkill -" + name +
-                                                      " $pid\nwait $pid\necho $? > " + dir.str() + "/rc\n");
+    const std::string script =
+        dir.write("go.sh", std::string(DRONESIM_BINARY) + " gui --out " + out + " > " + dir.str() +
+                               "/log.txt 2>&1 &\npid=$!\nsleep 4\nkill -" + name + " $pid\nwait $pid\necho $? > " + dir.str() + "/rc\n");
     const std::string cmd = "timeout 300 xvfb-run -a -n " + std::to_string(display++) + " -s '-screen 0 1280x800x24' sh " + script;
     ASSERT_EQ(shell(cmd), 0);
     EXPECT_EQ(std::stoi(test::read_file(dir.str() + "/rc")), 128 + number) << test::read_file(dir.str() + "/log.txt");
@@ -160,9 +163,10 @@ TEST(Window, KilledFromOutsideStillCompletesTheFiles) {
   ASSERT_TRUE(on_path("xdotool")) << "xdotool is missing (tools/setup.sh installs it)";
   test::TempDir dir("window_killed");
   const std::string out = dir.str() + "/out";
-  const std::string script = dir.write("go.sh", std::string(DRONESIM_BINARY) + " gui --max-frames 100000 --out " + out + " > " +
-                                                    dir.str() + "/log.txt 2>&1 &\npid=$!\nwid=$(xdotool search --sync --name dronesim)\n"
-                                                    "sleep 2\nxdotool windowkill $wid\nwait $pid\necho $? > " + dir.str() + "/rc\n");
+  const std::string script = dir.write("go.sh", std::string(DRONESIM_BINARY) + " gui --max-frames 100000 --out " + out + " > " + dir.str() +
+                                                    "/log.txt 2>&1 &\npid=$!\nwid=$(xdotool search --sync --name dronesim)\n"
+                                                    "sleep 2\nxdotool windowkill $wid\nwait $pid\necho $? > " +
+                                                    dir.str() + "/rc\n");
   ASSERT_EQ(shell("timeout 300 xvfb-run -a -n 89 -s '-screen 0 1280x800x24' sh " + script), 0);
   const std::string log = test::read_file(dir.str() + "/log.txt");
   EXPECT_EQ(std::stoi(test::read_file(dir.str() + "/rc")), 1) << log;
@@ -202,8 +206,8 @@ TEST(Window, HelpOverlayCameraLimitsAndNoShortcutsWhileTyping) {
   test::TempDir dir("window_keys");
   const std::string rec = dir.str() + "/keys.jsonl", out = dir.str() + "/out";
   const std::string cmd = "timeout 300 xvfb-run -a -n 87 -s '-screen 0 1280x800x24' " + test::source_path("tests/gui_keys.sh") + " " +
-                          DRONESIM_BINARY + " " + test::source_path("scenes/click_demo.yaml") + " " + rec + " " + out + " > " +
-                          dir.str() + "/log.txt 2>&1";
+                          DRONESIM_BINARY + " " + test::source_path("scenes/click_demo.yaml") + " " + rec + " " + out + " > " + dir.str() +
+                          "/log.txt 2>&1";
   ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
   const std::string recording = test::read_file(rec);
   // The typed target reached the field (spaces and all) and was set ...
@@ -284,8 +288,7 @@ TEST(Window, SessionRecordedWithSyntheticInputReplaysIdentically) {
   const std::string scene = test::source_path("scenes/click_demo.yaml");
   const std::string rec = dir.str() + "/session.jsonl";
   const std::string cmd = "timeout 300 xvfb-run -a -n 95 -s '-screen 0 1280x800x24' " + test::source_path("tests/gui_session.sh") + " " +
-                          DRONESIM_BINARY + " " + scene + " " + rec + " " + dir.str() + "/live > " + dir.str() +
-                          "/log.txt 2>&1";
+                          DRONESIM_BINARY + " " + scene + " " + rec + " " + dir.str() + "/live > " + dir.str() + "/log.txt 2>&1";
   ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
   const std::string recording = test::read_file(rec);
   // The person's clicks and keys are in it, with the camera each click was made with.
@@ -294,8 +297,7 @@ TEST(Window, SessionRecordedWithSyntheticInputReplaysIdentically) {
   for (std::size_t at = 0; (at = recording.find("\"kind\":\"key\"", at)) != std::string::npos; ++at) ++keys;
   EXPECT_GE(clicks, 3) << recording;
   EXPECT_GE(keys, 2) << recording;
-  ASSERT_EQ(shell(std::string(DRONESIM_BINARY) + " run " + scene + " --replay " + rec + " --out " + dir.str() +
-                  "/replay > /dev/null 2>&1"),
+  ASSERT_EQ(shell(std::string(DRONESIM_BINARY) + " run " + scene + " --replay " + rec + " --out " + dir.str() + "/replay > /dev/null 2>&1"),
             0);
   const std::string live = test::read_file(dir.str() + "/live/telemetry.csv");
   EXPECT_GT(live.size(), 100000u);

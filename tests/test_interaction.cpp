@@ -117,8 +117,9 @@ TEST(ScriptedClick, ShiftClickQueueIsFlownInOrder) {
 }
 
 TEST(ScriptedSet, GainChangeReachesTheController) {
-  const Scene s = scene_with("events:\n  - {t: 1.0, set: {drone: d0, field: gains.kp, value: [6.5, 6.5, 9]}}\n"
-                             "  - {t: 1.0, set: {drone: d1, field: type, value: lqr}}\n");
+  const Scene s = scene_with(
+      "events:\n  - {t: 1.0, set: {drone: d0, field: gains.kp, value: [6.5, 6.5, 9]}}\n"
+      "  - {t: 1.0, set: {drone: d1, field: type, value: lqr}}\n");
   Flight f = start(s);
   const Eigen::Vector3d before = f.session->world().drone(0).controller->config().position.kp;
   f.session->step_until(0.999);
@@ -177,13 +178,11 @@ TEST(PanelSet, ApproachPlansAreTunedLiveAndTheirTopMeansNone) {
   EXPECT_EQ(gains().brake_accel, 2.5);
   EXPECT_EQ(gains().max_position_error, 1.5);
   EXPECT_TRUE(gains().rate_feedforward);
-  EXPECT_EQ(controller_field(f.session->world().drone(0).controller->config(), "gains.brake_accel").numbers,
-            std::vector<double>{2.5});
+  EXPECT_EQ(controller_field(f.session->world().drone(0).controller->config(), "gains.brake_accel").numbers, std::vector<double>{2.5});
   // the top of the range switches a plan off (infinity, the files' "none"), and reads back as the top
   EXPECT_EQ(set("gains.brake_accel", 1000.0), "");
   EXPECT_TRUE(std::isinf(gains().brake_accel));
-  EXPECT_EQ(controller_field(f.session->world().drone(0).controller->config(), "gains.brake_accel").numbers,
-            std::vector<double>{1000.0});
+  EXPECT_EQ(controller_field(f.session->world().drone(0).controller->config(), "gains.brake_accel").numbers, std::vector<double>{1000.0});
   // and zero, a negative or a too-large value is refused, keeping what was there
   EXPECT_NE(set("gains.max_position_error", 0.0).find("positive"), std::string::npos);
   EXPECT_NE(set("gains.brake_accel", 1001.0).find("at most"), std::string::npos);
@@ -278,8 +277,7 @@ TEST(Recording, MalformedRecordingIsBadInput) {
   test::TempDir dir("badrec");
   long end = 0;
   EXPECT_THROW(read_recording(dir.write("a.jsonl", "{\"tick\": 3}\n"), end), InputError);
-  EXPECT_THROW(read_recording(dir.write("b.jsonl", "{\"dronesim_recording\": 1}\n{\"tick\": 1, \"kind\": \"warp\"}\n"), end),
-               InputError);
+  EXPECT_THROW(read_recording(dir.write("b.jsonl", "{\"dronesim_recording\": 1}\n{\"tick\": 1, \"kind\": \"warp\"}\n"), end), InputError);
   EXPECT_THROW(read_recording(dir.write("c.jsonl", "{\"dronesim_recording\": 1}\n{\"tick\": 1, \"kind\": \"key\", \"key\": \"r\"}\n"), end),
                InputError);  // no end line
 }
@@ -345,7 +343,8 @@ TEST(ViewCamera, ZoomGoesTowardsTheCursorAndCKeyCentresOnTheSelection) {
   in.handle(wheel);
   // THEN the eye came closer by kZoomPerNotch^2 and that point is still under the same pixel
   const Camera after = in.camera();
-  EXPECT_NEAR((after.eye() - after.target()).norm(), std::pow(Interaction::kZoomPerNotch, 2) * (before.eye() - before.target()).norm(), 1e-9);
+  EXPECT_NEAR((after.eye() - after.target()).norm(), std::pow(Interaction::kZoomPerNotch, 2) * (before.eye() - before.target()).norm(),
+              1e-9);
   const std::optional<Eigen::Vector2d> px = after.project(under);
   ASSERT_TRUE(px.has_value());
   EXPECT_NEAR(px->x(), 500.0, 1e-6);

@@ -141,17 +141,17 @@ TEST(Eigenvalues, DoubleIntegratorIsUnstableNotMarginal) {
 
 TEST(Linearization, AnalyticMatchesFiniteDifferences) {
   for (const VehicleParams& v : {seed_vehicle(), [] {
-         VehicleParams c;
-         c.mass = 0.03;
-         c.J = Eigen::Vector3d(1.43e-5, 1.43e-5, 2.89e-5).asDiagonal();
-         c.drag = Eigen::Vector3d(6.6e-3, 6.6e-3, 7.4e-3);
-         return c;
-       }()}) {
+                                   VehicleParams c;
+                                   c.mass = 0.03;
+                                   c.J = Eigen::Vector3d(1.43e-5, 1.43e-5, 2.89e-5).asDiagonal();
+                                   c.drag = Eigen::Vector3d(6.6e-3, 6.6e-3, 7.4e-3);
+                                   return c;
+                                 }()}) {
     const Linearization lin = hover_linearization(v);
-    const Eigen::MatrixXd A = numerical_jacobian(
-        [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return quad_dynamics(x, lin.u0, v); }, Vector12::Zero());
-    const Eigen::MatrixXd B = numerical_jacobian(
-        [&](const Eigen::VectorXd& u) -> Eigen::VectorXd { return quad_dynamics(Vector12::Zero(), u, v); }, lin.u0);
+    const Eigen::MatrixXd A =
+        numerical_jacobian([&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return quad_dynamics(x, lin.u0, v); }, Vector12::Zero());
+    const Eigen::MatrixXd B =
+        numerical_jacobian([&](const Eigen::VectorXd& u) -> Eigen::VectorXd { return quad_dynamics(Vector12::Zero(), u, v); }, lin.u0);
     EXPECT_LT((A - lin.A).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, lin.A.cwiseAbs().maxCoeff()));
     EXPECT_LT((B - lin.B).cwiseAbs().maxCoeff(), 1e-6 * lin.B.cwiseAbs().maxCoeff());
     // Hover is an equilibrium.

@@ -18,8 +18,7 @@ std::shared_ptr<QuadrotorModel> seed_model() {
   return std::make_shared<QuadrotorModel>(load_model(test::source_path("assets/drones/seed_quad.yaml")));
 }
 
-DroneDesc drone(const std::string& name, std::shared_ptr<const QuadrotorModel> model, const Eigen::Vector3d& p,
-                ctrl::ControllerType type) {
+DroneDesc drone(const std::string& name, std::shared_ptr<const QuadrotorModel> model, const Eigen::Vector3d& p, ctrl::ControllerType type) {
   DroneDesc d;
   d.name = name;
   d.model = std::move(model);
@@ -85,7 +84,7 @@ TEST(Physics, ForcesAreAppliedOncePerStepAndCleared) {
   }
   // AND the velocity is F/m t less the drag it met: with forces piling up it would be far larger.
   const double vz = w.drone(0).quad->state().v_W.z();
-  const double b = 0.1;  // seed_quad vertical drag, N/(m/s)
+  const double b = 0.1;                                          // seed_quad vertical drag, N/(m/s)
   const double expected = 2.0 / b * (1.0 - std::exp(-b * 0.5));  // dv/dt = 2 - b v, m = 1
   EXPECT_NEAR(vz, expected, 2e-3);
 }
@@ -117,8 +116,8 @@ TEST(Physics, RotorImbalanceRotatesAsNewtonEulerPredicts) {
   test::RotationState ref;
   ref.q = init.q_WB;
   ref.w = init.w_B;
-  ref = test::rk4_rotation(ref, m->inertia.asDiagonal(),
-                           [&](const Eigen::Quaterniond&, const Eigen::Vector3d&) { return tau; }, 1e-4, 5000);
+  ref = test::rk4_rotation(
+      ref, m->inertia.asDiagonal(), [&](const Eigen::Quaterniond&, const Eigen::Vector3d&) { return tau; }, 1e-4, 5000);
   // THEN body rates and attitude agree to the first-order integrator's accuracy
   const ctrl::State st = w.quad.state();
   EXPECT_GT(ref.w.norm(), 1.0);  // it really spun up
@@ -171,8 +170,7 @@ TEST(Physics, ThreadedStepsAreBitIdenticalToSerialOnes) {
   Scene s;
   auto m = seed_model();
   for (int i = 0; i < 600; ++i) {
-    s.drones.push_back(drone("d" + std::to_string(i), m, {2.0 * (i % 25), 2.0 * (i / 25), 2.0},
-                             ctrl::ControllerType::cascaded));
+    s.drones.push_back(drone("d" + std::to_string(i), m, {2.0 * (i % 25), 2.0 * (i / 25), 2.0}, ctrl::ControllerType::cascaded));
     s.drones.back().target += Eigen::Vector3d(0.3, -0.2, 0.1);
   }
   const auto fly = [&](const char* threads) {

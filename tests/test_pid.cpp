@@ -25,7 +25,7 @@ TEST(Pid, LessonExampleAtHalfASecond) {
   EXPECT_NEAR(pid.p_term(), 4.0 * 0.4, 1e-12);
   EXPECT_NEAR(pid.d_term(), 2.0 * -1.2, 1e-12);
   EXPECT_NEAR(u, 4.0 * 0.4 + 0.3 + 2.0 * -1.2, 1e-12);
-  EXPECT_LT(u, 0.0);  // braking
+  EXPECT_LT(u, 0.0);                          // braking
   EXPECT_NEAR(u - pid.d_term(), 1.9, 1e-12);  // without D, still pushing forward
 }
 

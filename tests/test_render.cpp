@@ -25,7 +25,6 @@ using namespace dronesim;
 
 namespace {
 
-
 /// One GL context and renderer for the whole test program.
 struct Gl {
   HeadlessGl context;
@@ -132,9 +131,7 @@ TEST(Comparator, MissingShadowFails) {
   EXPECT_FALSE(compare_images(render_scene(unshadowed), a).pass);
 }
 
-TEST(Comparator, DifferentSizeFails) {
-  EXPECT_FALSE(compare_images(Image(10, 10), Image(10, 11)).pass);
-}
+TEST(Comparator, DifferentSizeFails) { EXPECT_FALSE(compare_images(Image(10, 10), Image(10, 11)).pass); }
 
 namespace {
 /// Counts the frames it is given, rendering each (what capture does, without files).

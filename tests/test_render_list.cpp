@@ -61,7 +61,7 @@ TEST(RenderList, MarkersAndLinesFollowTheLook) {
   ASSERT_EQ(drop.size(), 6u);
   EXPECT_FLOAT_EQ(drop[2], 1.0f);  // from the target (1, 0, 1) ...
   EXPECT_FLOAT_EQ(drop[3], 1.0f);
-  EXPECT_FLOAT_EQ(drop[5], 0.0f);  // ... straight down to the ground
+  EXPECT_FLOAT_EQ(drop[5], 0.0f);             // ... straight down to the ground
   EXPECT_EQ(on.lines[3].points.size(), 12u);  // the cross: two segments
   EXPECT_FALSE(on.lines[4].strip);            // the arrow: segments
   // a crashed drone is drawn dark

@@ -37,8 +37,7 @@ std::string error_of(const std::string& text, const std::string& file = "scene.y
   } catch (const InputError& e) {
     const std::string msg = e.what();
     // Always "FILE:LINE:COL: FIELD: what", on one line.
-    EXPECT_TRUE(std::regex_search(msg, std::regex("^" + std::regex_replace(path, std::regex("[.]"), "\\.") +
-                                                 ":[0-9]+:[0-9]+: [^:]+: .+$")))
+    EXPECT_TRUE(std::regex_search(msg, std::regex("^" + std::regex_replace(path, std::regex("[.]"), "\\.") + ":[0-9]+:[0-9]+: [^:]+: .+$")))
         << msg;
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
     return msg;
@@ -185,7 +184,7 @@ TEST(YamlMapNearest, EditDistanceWithinAThirdOfTheWord) {
   using dronesim::nearest;
   EXPECT_EQ(nearest("positon", {"name", "position", "model"}), "position");
   EXPECT_EQ(nearest("kpp", {"kp", "ki", "kd"}), "kp");
-  EXPECT_EQ(nearest("mass", {"name", "model"}), "");          // 2 edits from name: more than a third of 4
+  EXPECT_EQ(nearest("mass", {"name", "model"}), "");  // 2 edits from name: more than a third of 4
   EXPECT_EQ(nearest("turbulance", {"turbulence", "turbulence_tau"}), "turbulence");
 }
 
@@ -222,7 +221,7 @@ groups:
   for (std::size_t i = 5; i < 13; ++i) {
     EXPECT_NEAR((s.drones[i].init.p_W - Eigen::Vector3d(20, 0, 2)).norm(), 3.0, 1e-12) << s.drones[i].name;
   }
-  EXPECT_NEAR(s.drones[16].init.p_W.z() - s.drones[13].init.p_W.z(), 1.5, 1e-12);  // 0.5 m a drone
+  EXPECT_NEAR(s.drones[16].init.p_W.z() - s.drones[13].init.p_W.z(), 1.5, 1e-12);    // 0.5 m a drone
   EXPECT_LT((s.drones[18].init.p_W - Eigen::Vector3d(0.5, 20, 1.5)).norm(), 1e-12);  // altitude 1 by default
   for (std::size_t i = 20; i < 26; ++i) {
     for (std::size_t j = i + 1; j < 26; ++j) EXPECT_GE((s.drones[i].init.p_W - s.drones[j].init.p_W).norm(), 0.8);
@@ -240,9 +239,10 @@ groups:
 }
 
 TEST(Groups, BadGroupsAreOneLineErrors) {
-  EXPECT_NE(error_of("name: g\ngroups:\n  - {name: w, count: 2, model: crazyflie, layout: points, points: [[0, 0, 0], [1, 0, 0], [2, 0, 0]]}\n")
-                .find("groups[0].points: gives 3 points for count 2"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("name: g\ngroups:\n  - {name: w, count: 2, model: crazyflie, layout: points, points: [[0, 0, 0], [1, 0, 0], [2, 0, 0]]}\n")
+          .find("groups[0].points: gives 3 points for count 2"),
+      std::string::npos);
   // The layout's list itself absent (found by the fuzzer: it threw YAML::InvalidNode, not an
   // InputError), in a group and in a formation event.
   EXPECT_NE(error_of("name: g\ngroups:\n  - {name: w, count: 2, model: crazyflie, layout: points}\n")
@@ -259,12 +259,13 @@ TEST(Groups, BadGroupsAreOneLineErrors) {
             std::string::npos);
   EXPECT_NE(error_of("name: g\ngroups:\n  - {name: w, count: 3, model: crazyflie, spacing: 0.01}\n").find("overlaps drone 'w_000'"),
             std::string::npos);
-  EXPECT_NE(error_of("name: g\ngroups:\n  - {name: w, count: 40, model: crazyflie, layout: random, box: {min: [0, 0, 0], max: [1, 1, 0]}}\n")
-                .find("too small for 40 drones"),
-            std::string::npos);
-  EXPECT_NE(error_of("name: g\ngroups:\n  - {name: w, count: 2, model: crazyflie, overrides: {5: {yaw: 1}}}\n")
-                .find("'5' is not a drone index"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("name: g\ngroups:\n  - {name: w, count: 40, model: crazyflie, layout: random, box: {min: [0, 0, 0], max: [1, 1, 0]}}\n")
+          .find("too small for 40 drones"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of("name: g\ngroups:\n  - {name: w, count: 2, model: crazyflie, overrides: {5: {yaw: 1}}}\n").find("'5' is not a drone index"),
+      std::string::npos);
 }
 
 // A start far beyond any field (a fuzzed scene gave x = 3e112, which overflowed the overlap
@@ -290,6 +291,5 @@ TEST(Groups, FormationChangesOfHugeGroupsAreRefusedUpFront) {
   EXPECT_NE(error_of(scene(2001, 1)).find(":5:19: events[0].group: formation changes are for groups of at most 2000 drones"),
             std::string::npos);
   EXPECT_EQ(load_text(scene(20, 2)).drones.size(), 20u);
-  EXPECT_NE(error_of(scene(2000, 5)).find("events[4].formation: the scene's formation changes add up to more than"),
-            std::string::npos);
+  EXPECT_NE(error_of(scene(2000, 5)).find("events[4].formation: the scene's formation changes add up to more than"), std::string::npos);
 }
