@@ -42,7 +42,7 @@ struct RunCost {
 };
 
 /// ticks physics ticks of the scene's drones, writing telemetry or not. The per-drone and
-/// per-row figures were measured (README "Reliability") and rounded up.
+/// per-row figures were measured (docs/reliability.md) and rounded up.
 RunCost estimate_cost(const Scene& scene, double ticks, bool telemetry);
 /// Throws InputError when the cost is over the budget, naming the flag that raises the limit.
 void check_budget(const Scene& scene, const RunCost& cost, const RunBudget& budget);

@@ -188,13 +188,23 @@ TEST(HoverLqr, WithMotorLagTheDesignCarriesTheWrenchStates) {
   EXPECT_EQ((d.A.topLeftCorner(12, 12) - Eigen::MatrixXd(d.plant.A)).norm(), 0.0);
 }
 
-TEST(CascadedClosedLoop, DefaultGainsAreStableAndAWildIntegratorIsNot) {
+namespace {
+
+/// Cascaded gains about the seed quad's (assets/drones/seed_quad.yaml; z's ki doubled here).
+ControllerConfig seed_cascaded() {
   ControllerConfig c;
   c.position.kp = {12, 12, 12};
   c.position.ki = {1.5, 1.5, 8};
   c.position.kd = {6, 6, 6};
   c.attitude_gains.k_R = {2.25, 2.25, 1.15};
   c.attitude_gains.k_w = {0.24, 0.24, 0.23};
+  return c;
+}
+
+}  // namespace
+
+TEST(CascadedClosedLoop, DefaultGainsAreStableAndAWildIntegratorIsNot) {
+  ControllerConfig c = seed_cascaded();
   const VehicleParams v = seed_vehicle();
   const EigenReport ok = analyse_eigenvalues(cascaded_closed_loop(c, v));
   EXPECT_EQ(ok.stability, Stability::asymptotically_stable) << ok.verdict;
@@ -227,12 +237,7 @@ TEST(ClosedLoopPoles, FollowTheControllerTypeTheDroneFlies) {
   // The panel's pole plot and any other caller get the same choice from controllers/analysis:
   // cascaded -> the 15-state cascaded loop; LQR -> A - B K of the motor-lag design (16 states);
   // open loop -> the plant's own 12 (all at 0 for a drag-free hover: nothing is closed).
-  ControllerConfig c;
-  c.position.kp = {12, 12, 12};
-  c.position.ki = {1.5, 1.5, 8};
-  c.position.kd = {6, 6, 6};
-  c.attitude_gains.k_R = {2.25, 2.25, 1.15};
-  c.attitude_gains.k_w = {0.24, 0.24, 0.23};
+  ControllerConfig c = seed_cascaded();
   const VehicleParams v = seed_vehicle();
   const auto cascaded = closed_loop_poles(c, v);
   EXPECT_EQ(cascaded, analyse_eigenvalues(cascaded_closed_loop(c, v)).eigenvalues);

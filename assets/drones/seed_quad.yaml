@@ -31,7 +31,7 @@ prop_radius: 0.1     # m (CHOSEN): rendering and ground effect (on: the file giv
 # and a 20 g motor bell was 3.7e-5, the same order.)
 rotor_inertia: 6.0e-5   # kg*m^2
 # Default controller. Gains found by pole placement on the linearised loops and then checked in
-# the lesson scenes (README, "Control stack"): attitude wn = 15 rad/s, zeta = 0.8 (k_R = J wn^2,
+# the lesson scenes (README, "Controllers"): attitude wn = 15 rad/s, zeta = 0.8 (k_R = J wn^2,
 # k_w = 2 zeta wn J); yaw wn = 8 rad/s; position wn ~ 2.4 rad/s, zeta ~ 0.8 (kp = m wn^2, kd = 2 zeta wn m).
 controller:
   type: cascaded
