@@ -8,11 +8,7 @@
 # Usage: gui_keys.sh DRONESIM SCENE RECORDING OUT_DIR
 set -eu
 bin=$1 scene=$2 rec=$3 out=$4
-"$bin" gui "$scene" --size 1024x640 --max-frames 5000 --record "$rec" --out "$out" &
-pid=$!
-xdotool search --sync --name "dronesim" >/dev/null
-sleep 1.5
-key() { xdotool keydown "$1"; sleep 0.15; xdotool keyup "$1"; sleep 0.3; }
+. "$(dirname "$0")/gui_lib.sh"
 xdotool mousemove 300 200; sleep 0.2
 key F1; sleep 0.3; key F12; key F1
 xdotool mousedown 3; for y in 190 150 110 70 30 5; do xdotool mousemove 300 $y; sleep 0.08; done; xdotool mouseup 3; sleep 0.5

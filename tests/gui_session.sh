@@ -2,16 +2,10 @@
 # Runs inside xvfb-run (tests/test_gui.cpp): opens `dronesim gui`, records a session driven by
 # synthetic input (xdotool): a click in the 3D view, a shift-click waypoint, pause and resume,
 # a wheel zoom and a right-drag orbit, then a click made with the moved camera, and Esc.
-# Keys and buttons are held for a while: ImGui 1.86 misses a press and release in one frame.
 # Usage: gui_session.sh DRONESIM SCENE RECORDING OUT_DIR
 set -eu
 bin=$1 scene=$2 rec=$3 out=$4
-"$bin" gui "$scene" --size 1024x640 --max-frames 3000 --record "$rec" --out "$out" &
-pid=$!
-xdotool search --sync --name "dronesim" >/dev/null
-sleep 1.5
-hold() { xdotool mousedown "$1"; sleep 0.15; xdotool mouseup "$1"; sleep 0.3; }
-key() { xdotool keydown "$1"; sleep 0.15; xdotool keyup "$1"; sleep 0.3; }
+. "$(dirname "$0")/gui_lib.sh"
 xdotool mousemove 520 330; sleep 0.3; hold 1
 xdotool keydown shift; xdotool mousemove 600 300; sleep 0.3; hold 1; xdotool keyup shift
 key space; sleep 0.5; key space
