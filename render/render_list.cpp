@@ -83,18 +83,19 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     const float L = static_cast<float>(d.arm_length);
     // A crashed drone is drawn dark, so it stands out in a swarm.
     const Vec3 color = d.crashed ? Vec3(0.15f, 0.15f, 0.15f) : Vec3(d.color.cast<float>());
-    groups[kBody].push_back(instance(transform(R, p, Vec3::Constant(L)), color, 0.0f));
     // Level of detail: a drone whose arm spans under kDetailPixels on screen is drawn as hub
     // and arms only (its motors and propellers would be sub-pixel); swarms stay cheap to watch.
     const double depth = std::max(Camera::kNear, (d.p_W - camera.eye()).dot(forward));
     const double arm_px = d.arm_length * focal_px / depth;
-    const bool detailed = arm_px >= kDetailPixels;
+    const bool detailed = arm_px >= kDetailPixels, mid = arm_px < kMidDetailPixels;
+    groups[mid ? kBodyLo : kBody].push_back(instance(transform(R, p, Vec3::Constant(L)), color, 0.0f));
     // Markers go by the view's own pixels (options.height may be a scaled-down render target's).
     if (arm_px * camera.height() / options.height < kMarkerPixels) out.markers.push_back({p, color, d.name});
     // The same in the shadow map: a propeller spanning less than the PCF kernel (3 texels) leaves
     // no shape in the shadow, so its motors and propellers are left out of the shadow pass.
     const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
-    const int motor_group = shadow_detailed ? kMotor : kMotorUnshadowed, prop_group = shadow_detailed ? kProp : kPropUnshadowed;
+    const int motor_group = mid ? (shadow_detailed ? kMotorLo : kMotorLoUnshadowed) : (shadow_detailed ? kMotor : kMotorUnshadowed);
+    const int prop_group = mid ? (shadow_detailed ? kPropLo : kPropLoUnshadowed) : (shadow_detailed ? kProp : kPropUnshadowed);
     for (int r = 0; r < 4; ++r) {
       const Vec3 rp = d.rotor_positions.col(r).cast<float>();
       const float yaw = std::atan2(rp.y(), rp.x());

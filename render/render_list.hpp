@@ -26,9 +26,25 @@ struct Instance {
 };
 static_assert(sizeof(Instance) == 20 * sizeof(float));
 
-/// The instance groups, by mesh. The first four cast shadows; the markers and the motors and
-/// propellers too small in the shadow map to leave a shape in it do not.
-enum RenderGroup { kBody, kArm, kMotor, kProp, kStar, kMotorUnshadowed, kPropUnshadowed, kRenderGroups };
+/// The instance groups, by mesh. The casters (kShadowCasters) are drawn into the shadow map; the
+/// markers and the motors and propellers too small in the shadow map to leave a shape in it are
+/// not. The *Lo groups are the middle level of detail (the *_lo meshes).
+enum RenderGroup {
+  kBody,
+  kArm,
+  kMotor,
+  kProp,
+  kBodyLo,
+  kMotorLo,
+  kPropLo,
+  kStar,
+  kMotorUnshadowed,
+  kPropUnshadowed,
+  kMotorLoUnshadowed,
+  kPropLoUnshadowed,
+  kRenderGroups
+};
+inline constexpr RenderGroup kShadowCasters[] = {kBody, kArm, kMotor, kProp, kBodyLo, kMotorLo, kPropLo};
 
 /// A polyline or a set of segments in one colour, world coordinates.
 struct LineBatch {
@@ -73,6 +89,9 @@ inline constexpr float kGroundHalf = 200.0f;
 
 /// A drone whose arm spans fewer pixels than this is drawn as hub and arms only.
 inline constexpr double kDetailPixels = 6.0;
+/// Under this (and from kDetailPixels) its body, motors and propellers are the low-polygon
+/// meshes (316 triangles a drone against 1,336): at that size they show the same outline.
+inline constexpr double kMidDetailPixels = 24.0;
 /// A drone whose arm spans fewer pixels than this is ringed by a marker in the window.
 inline constexpr double kMarkerPixels = 5.0;
 /// Targets are labelled with their drone's name for scenes of up to this many drones (else only

@@ -104,7 +104,7 @@ struct Renderer::Gpu {
   GLuint shadow_fbo = 0, shadow_tex = 0;
   GLuint mesh_prog = 0, depth_prog = 0, sky_prog = 0, line_prog = 0;
   GLuint empty_vao = 0, line_vao = 0, line_vbo = 0, instance_vbo = 0, ground_vao = 0, ground_vbo = 0;
-  MeshGpu body, arm, motor, prop, star;
+  MeshGpu body, arm, motor, prop, star, body_lo, motor_lo, prop_lo;
   // Uniform locations, looked up once.
   GLint mesh_view_proj = -1, mesh_light_vp = -1, mesh_light_dir = -1, mesh_eye = -1, mesh_shadows = -1, mesh_shadow_map = -1;
   /// The ground's two variants: [0] without shadows, [1] with the PCF lookup.
@@ -183,6 +183,9 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir) : 
   g.motor = load_mesh(mesh_dir + "/motor.obj");
   g.prop = load_mesh(mesh_dir + "/propeller.obj");
   g.star = load_mesh(mesh_dir + "/star.obj");
+  g.body_lo = load_mesh(mesh_dir + "/body_lo.obj");
+  g.motor_lo = load_mesh(mesh_dir + "/motor_lo.obj");
+  g.prop_lo = load_mesh(mesh_dir + "/propeller_lo.obj");
   glBindVertexArray(0);
 }
 
@@ -215,7 +218,7 @@ void Renderer::resize(int width, int height) {
 
 Renderer::~Renderer() {
   Gpu& g = *gpu_;
-  for (MeshGpu* m : {&g.body, &g.arm, &g.motor, &g.prop, &g.star}) {
+  for (MeshGpu* m : {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.body_lo, &g.motor_lo, &g.prop_lo}) {
     glDeleteBuffers(1, &m->vbo);
     glDeleteVertexArrays(1, &m->vao);
   }
@@ -300,7 +303,8 @@ void Renderer::draw(const RenderList& list) {
   const Mat4& light_vp = list.light_vp;
   const std::size_t n = groups[kBody].size();
 
-  const MeshGpu* meshes[kRenderGroups] = {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.motor, &g.prop};
+  const MeshGpu* meshes[kRenderGroups] = {&g.body,    &g.arm,   &g.motor, &g.prop,     &g.body_lo,  &g.motor_lo,
+                                          &g.prop_lo, &g.star,  &g.motor, &g.prop,     &g.motor_lo, &g.prop_lo};
   // One buffer for every instance, group after group.
   std::size_t offsets[kRenderGroups];
   std::vector<Instance> all;
@@ -331,7 +335,7 @@ void Renderer::draw(const RenderList& list) {
     glClear(GL_DEPTH_BUFFER_BIT);
     glUseProgram(g.depth_prog);
     glUniformMatrix4fv(g.depth_light_vp, 1, GL_FALSE, light_vp.data());
-    for (int k : {kBody, kArm, kMotor, kProp}) draw_group(k);
+    for (int k : kShadowCasters) draw_group(k);
   }
 
   // Main pass.

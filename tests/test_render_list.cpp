@@ -25,19 +25,25 @@ Eigen::Vector3f translation(const Instance& it) { return Eigen::Vector3f(it.mode
 
 }  // namespace
 
-TEST(RenderList, NearDronesInFullDetailFarOnesAsHubAndArms) {
-  // GIVEN a drone 5 m from the camera and one 2 km away (an arm of a few hundredths of a pixel)
+TEST(RenderList, NearDronesInFullDetailMiddleOnesLowPolyFarOnesAsHubAndArms) {
+  // GIVEN drones 2 m, 8 m and 2 km from the camera: a 0.25 m arm spans 0.25 * 461 / d pixels at
+  // 480 rows and 55 deg (58, 14 and 0.06 px: full, middle, hub-and-arms)
   Snapshot snap;
-  snap.drones = {drone({0, 0, 1}), drone({2000, 0, 1})};
+  snap.drones = {drone({-3, 0, 1}), drone({3, 0, 1}), drone({1995, 0, 1})};
   const RenderList list = build_render_list(snap, camera_at({-5, 0, 1}), CameraDesc{}, RenderListOptions{});
-  // THEN both get a hub and four arms, only the near one motors and propellers
-  EXPECT_EQ(list.groups[kBody].size(), 2u);
-  EXPECT_EQ(list.groups[kArm].size(), 8u);
+  // THEN each gets a hub and four arms; the near one the full meshes, the middle one the
+  // low-polygon ones, the far one no motors or propellers
+  ASSERT_EQ(list.groups[kBody].size(), 1u);
+  EXPECT_EQ(list.groups[kBodyLo].size(), 2u);
+  EXPECT_EQ(list.groups[kArm].size(), 12u);
   EXPECT_EQ(list.groups[kMotor].size() + list.groups[kMotorUnshadowed].size(), 4u);
   EXPECT_EQ(list.groups[kProp].size() + list.groups[kPropUnshadowed].size(), 4u);
-  for (const Instance& m : list.groups[kMotor]) EXPECT_LT(translation(m).norm(), 5.0f);
+  EXPECT_EQ(list.groups[kMotorLo].size() + list.groups[kMotorLoUnshadowed].size(), 4u);
+  EXPECT_EQ(list.groups[kPropLo].size() + list.groups[kPropLoUnshadowed].size(), 4u);
+  for (const Instance& m : list.groups[kMotor]) EXPECT_LT((translation(m) - Eigen::Vector3f(-3, 0, 1)).norm(), 0.5f);
+  for (const Instance& m : list.groups[kMotorLo]) EXPECT_LT((translation(m) - Eigen::Vector3f(3, 0, 1)).norm(), 0.5f);
   // AND the body sits where the drone is, in its colour
-  EXPECT_LT((translation(list.groups[kBody][0]) - Eigen::Vector3f(0, 0, 1)).norm(), 1e-6f);
+  EXPECT_LT((translation(list.groups[kBody][0]) - Eigen::Vector3f(-3, 0, 1)).norm(), 1e-6f);
   EXPECT_FLOAT_EQ(list.groups[kBody][0].color[0], 0.9f);
 }
 
@@ -64,8 +70,9 @@ TEST(RenderList, MarkersAndLinesFollowTheLook) {
   EXPECT_FLOAT_EQ(drop[5], 0.0f);             // ... straight down to the ground
   EXPECT_EQ(on.lines[3].points.size(), 12u);  // the cross: two segments
   EXPECT_FALSE(on.lines[4].strip);            // the arrow: segments
-  // a crashed drone is drawn dark
-  EXPECT_LT(on.groups[kBody][0].color[0], 0.2f);
+  // a crashed drone is drawn dark (5 m off, its arm 23 px: the middle level of detail)
+  ASSERT_EQ(on.groups[kBodyLo].size(), 1u);
+  EXPECT_LT(on.groups[kBodyLo][0].color[0], 0.2f);
   look.targets = false;
   look.trails = false;
   look.wind_arrow = false;

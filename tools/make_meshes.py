@@ -7,6 +7,8 @@ Each part is in unit size and placed by the renderer per rotor and per model:
   motor.obj      a motor pod: cylinder radius 0.08, height 0.1, top at z = 0.06
   propeller.obj  a two-blade propeller of radius 1 in the z = 0 plane
   star.obj       a five-pointed star, radius 1, 0.15 thick, in the x-z plane (a target marker)
+  *_lo.obj       body, motor and propeller with fewer triangles, for drones a few tens of pixels
+                 across (the renderer's middle level of detail; the same outline at that size)
 Run: tools/make_meshes.py  (re-run only when changing the shapes; the files are committed)
 """
 import math
@@ -105,6 +107,31 @@ def propeller():
     return m
 
 
+def body_lo():
+    m = Mesh()
+    m.cylinder_z(0.24, -0.04, 0.04, n=12)
+    m.box((0.0, 0.0, 0.1), (0.2, 0.12, 0.06))
+    m.box((0.24, 0.0, 0.1), (0.04, 0.05, 0.035))
+    return m
+
+
+def motor_lo():
+    m = Mesh()
+    m.cylinder_z(0.08, -0.04, 0.06, n=8)
+    return m
+
+
+def propeller_lo():
+    m = Mesh()
+    # Each blade one tapered plate (both faces), as wide as the full blade's mean.
+    for s in (1.0, -1.0):
+        a, b = (s * 0.1, -s * 0.11, 0.0), (s * 1.0, -s * 0.044, 0.0)
+        c, d = (s * 1.0, s * 0.044, 0.0), (s * 0.1, s * 0.11, 0.0)
+        m.quad(a, b, c, d)
+        m.quad(d, c, b, a)
+    return m
+
+
 def star():
     m = Mesh()
     pts = []
@@ -128,3 +155,6 @@ if __name__ == "__main__":
     motor().write("motor.obj", "motor pod, radius 0.08 (times arm length)")
     propeller().write("propeller.obj", "two-blade propeller, radius 1")
     star().write("star.obj", "five-pointed target star, radius 1, in the x-z plane")
+    body_lo().write("body_lo.obj", "the body with a 12-sided hub (middle level of detail)")
+    motor_lo().write("motor_lo.obj", "an 8-sided motor pod without its shaft (middle level of detail)")
+    propeller_lo().write("propeller_lo.obj", "two flat tapered blades (middle level of detail)")
