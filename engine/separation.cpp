@@ -32,8 +32,10 @@ void SeparationTracker::add(double t, const std::vector<Eigen::Vector3d>& p, con
   for (std::size_t i = 0; i < n; ++i) {
     if (active[i] && p[i].allFinite()) grid.insert(grid.key(p[i]), i);
   }
-  for (const auto& [k, members] : grid.cells()) {
-    grid.for_each_neighbour_cell(k, [&](const std::vector<std::size_t>& near) {
+  for (const auto& cell : grid.cells()) {
+    // Not a structured binding: clang 14 (the sanitizer build) cannot capture one in a lambda.
+    const std::vector<std::size_t>& members = cell.second;
+    grid.for_each_neighbour_cell(cell.first, [&](const std::vector<std::size_t>& near) {
       for (std::size_t i : members) {
         for (std::size_t j : near) {
           if (i < j) {
