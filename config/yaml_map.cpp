@@ -250,9 +250,13 @@ int YamlMap::positive_int(std::string_view key, std::optional<int> fallback) con
 bool YamlMap::boolean(std::string_view key, std::optional<bool> fallback) const {
   if (!has(key) && fallback) return *fallback;
   const YAML::Node n = required(key);
-  try {
-    if (n.IsScalar()) return n.as<bool>();
-  } catch (const YAML::Exception&) {}
+  // YAML 1.2's booleans only, unquoted: yaml-cpp would also take "yes", "on", "y" (YAML 1.1) and
+  // the quoted string "true", which a typo or a string meant as a name should not become.
+  if (n.IsScalar() && n.Tag() != "!") {
+    const std::string& v = n.Scalar();
+    if (v == "true" || v == "True" || v == "TRUE") return true;
+    if (v == "false" || v == "False" || v == "FALSE") return false;
+  }
   fail_at(n, field(key), "expected true or false, got '" + n.Scalar() + "'");
 }
 

@@ -104,6 +104,15 @@ QuadrotorModel load_model(const std::string& path) {
     c.finish();
   }
   q.prop_radius = m.positive("prop_radius", q.prop_radius);
+  // Plausibility against the airframe: a rotor's reaction torque per thrust (c_d / c_f, a length)
+  // is a few hundredths of a metre on real propellers, and a propeller fits its arm.
+  if (q.c_d / q.c_f > q.arm_length()) {
+    m.fail("c_d", "c_d / c_f = " + ctrl::format_number(q.c_d / q.c_f) + " m, the reaction torque per thrust, exceeds the arm (" +
+                      ctrl::format_number(q.arm_length()) + " m): not a propeller");
+  }
+  if (q.prop_radius > q.arm_length()) {
+    m.fail("prop_radius", "larger than the arm (" + ctrl::format_number(q.arm_length()) + " m): the propellers would overlap the hub");
+  }
   q.ground_effect = m.boolean("ground_effect", m.has("prop_radius"));
   q.rotor_inertia = m.non_negative("rotor_inertia", 0.0);
   if (q.rotor_inertia > 0.1 * q.inertia.minCoeff()) {

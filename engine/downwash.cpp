@@ -24,6 +24,9 @@ Eigen::Vector3d Downwash::pair_force(const WakeSource& up, double dz, double r) 
   const double alpha = k[0] * std::pow(up.prop_radius / (4.0 * dz), 2);
   const double beta = k[1] * dz + k[2];
   const double scale = std::clamp(up.thrust / up.hover_thrust, 0.0, 2.0);
+  // The fitted width passes through zero at one height (k2 dz + k3 = 0; 0.69 m for the Crazyflie
+  // fit): there the wake is a line, and directly under it 0 / 0 would give NaN.
+  if (beta == 0.0) return Eigen::Vector3d::Zero();
   const double f = std::min(alpha * std::exp(-0.5 * r * r / (beta * beta)) * scale, up.thrust);
   return Eigen::Vector3d(0.0, 0.0, -f);
 }

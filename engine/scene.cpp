@@ -179,21 +179,36 @@ TrajectoryDesc read_trajectory(const YamlMap& t, const Eigen::Vector3d& origin, 
     if (T < 0.1) t.fail("period", "must be at least 0.1 s");
     return T;
   };
+  // Where a trajectory goes is bounded as where a drone may start is (kMaxCoordinate per axis).
+  const auto place = [&](const char* key, std::optional<Eigen::Vector3d> fallback = std::nullopt) {
+    const Eigen::Vector3d p = t.vec3(key, fallback);
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) t.fail(key, "farther than 1e6 m from the origin");
+    return p;
+  };
+  const auto size = [&](const char* key) {
+    const double v = t.positive(key);
+    if (v > kMaxCoordinate) t.fail(key, "more than 1e6 m");
+    return v;
+  };
   if (type == "hold") {
-    d.shape = ctrl::make_hold(t.vec3("position", origin));
+    d.shape = ctrl::make_hold(place("position", origin));
   } else if (type == "line") {
     const double T = t.positive("duration");
-    d.shape = ctrl::make_line(t.vec3("from", origin), t.vec3("to"), T);
+    d.shape = ctrl::make_line(place("from", origin), place("to"), T);
   } else if (type == "circle" || type == "helix") {
-    const double r = t.positive("radius");
+    const double r = size("radius");
     const double T = period();
-    d.shape = ctrl::make_circle(t.vec3("center", origin), r, T, t.number("phase", 0.0), type == "helix" ? t.number("climb") : 0.0);
+    d.shape = ctrl::make_circle(place("center", origin), r, T, t.number("phase", 0.0), type == "helix" ? t.number("climb") : 0.0);
   } else if (type == "lissajous" || type == "figure8") {
     const Eigen::Vector3d amp = t.vec3("amplitude");
+    if (amp.cwiseAbs().maxCoeff() > kMaxCoordinate) t.fail("amplitude", "more than 1e6 m");
     const double T = period();
-    d.shape = ctrl::make_lissajous(t.vec3("center", origin), amp, T, t.number("phase", 0.0));
+    d.shape = ctrl::make_lissajous(place("center", origin), amp, T, t.number("phase", 0.0));
   } else if (type == "path") {
     const std::vector<Eigen::Vector3d> w = read_points(t, "waypoints");
+    for (const Eigen::Vector3d& p : w) {
+      if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) t.fail("waypoints", "a waypoint farther than 1e6 m from the origin");
+    }
     const Eigen::VectorXd times = t.vector("times", static_cast<int>(w.size()));
     if (times[0] != 0.0) t.fail("times", "the first time must be 0");
     for (Eigen::Index i = 1; i < times.size(); ++i) {
@@ -246,6 +261,9 @@ void read_world(const YamlMap& w, Scene& s) {
     d.enabled = dw.boolean("enabled", true);
     d.coefficients = dw.vec3("coefficients", d.coefficients);
     if (d.coefficients[0] < 0.0) dw.fail("coefficients", "k1 (the force scale, N) must not be negative");
+    if (d.coefficients[1] == 0.0 && d.coefficients[2] == 0.0) {
+      dw.fail("coefficients", "k2 and k3 both 0: the wake's width k2 dz + k3 would be zero at every height");
+    }
     d.max_height = dw.positive("max_height", d.max_height);
     if (d.max_height > 100.0) dw.fail("max_height", "must be at most 100 m");
     dw.finish();
@@ -496,6 +514,11 @@ void read_formation_event(const YamlMap& e, Scene& s, double t, long tick, std::
     e.fail("formation", "the scene's formation changes add up to more than four of 2000 drones (the slot assignment costs n^3 each)");
   }
   const std::vector<Eigen::Vector3d> next = read_slots(f, n);
+  if (s.world.ground) {
+    for (const Eigen::Vector3d& p : next) {
+      if (p.z() < 0.0) f.fail(f.has("altitude") ? "altitude" : "layout", "puts a slot below the ground (z = " + ctrl::format_number(p.z()) + " m)");
+    }
+  }
   const double transit = f.positive("transit");
   f.finish();
   for (EventDesc& ev : formation_change(group->members, at.slots, next, t, tick, transit)) s.events.push_back(std::move(ev));
@@ -546,6 +569,8 @@ void read_drone_event(const YamlMap& e, Scene& s, double t, long tick) {
       if (rotor != std::floor(rotor) || rotor < 1 || rotor > 4) f.fail("rotor", "expected 1, 2, 3 or 4 (w1..w4 in telemetry)");
       ev.rotor = static_cast<int>(rotor) - 1;
       ev.stuck_speed = f.has("stuck_at") ? f.non_negative("stuck_at") : -1.0;
+      const double w_max = s.drones[static_cast<std::size_t>(ev.drone)].model->w_max;
+      if (ev.stuck_speed > w_max) f.fail("stuck_at", "beyond the model's w_max (" + ctrl::format_number(w_max) + " rad/s)");
       ev.thrust_factor = f.number("thrust", f.has("stuck_at") ? 1.0 : 0.0);
       if (ev.thrust_factor < 0.0 || ev.thrust_factor > 1.0) f.fail("thrust", "the share of thrust left, from 0 to 1");
       f.finish();

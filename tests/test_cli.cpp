@@ -380,6 +380,27 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"ExtraArgument", "", "second.yaml", "second.yaml: unexpected argument"},
         Hostile{"UnknownCommand", "", "", "command-line:1:1: runn: unknown command", {}, "runn {scene}"},
         Hostile{"NoScene", "", "", "command-line:1:1: scene: scene is required", {}, "run"},
+        // Implausible values (reliability II, class 2): a string for a bool, a reaction torque per
+        // thrust longer than the arm, a propeller wider than it, a wake of zero width everywhere,
+        // trajectories beyond where a drone may start, a rotor stuck beyond w_max, a formation
+        // under the ground.
+        Hostile{"BoolGivenAsString", good_drone("ground_effect: \"yes\""), "", "ground_effect: expected true or false"},
+        Hostile{"BoolGivenAsYaml11Word", good_drone("ground_effect: yes"), "", "ground_effect: expected true or false"},
+        Hostile{"ReactionTorqueLongerThanTheArm", kUsesModel, "", "c_d: c_d / c_f = 100000 m", seed_quad_with("c_d: 1.0e-6", "c_d: 1.0")},
+        Hostile{"PropellerWiderThanTheArm", kUsesModel, "", "prop_radius: larger than the arm", seed_quad_with("prop_radius: 0.1 ", "prop_radius: 100 ")},
+        Hostile{"DownwashOfZeroWidth",
+                "name: h\nworld: {downwash: {coefficients: [2267.18, 0, 0]}}\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
+                "coefficients: k2 and k3 both 0"},
+        Hostile{"CircleOfATerametre", good_drone("trajectory: {type: circle, radius: 1e12, period: 5}"), "", "radius: more than 1e6 m"},
+        Hostile{"HoldATerametreAway", good_drone("trajectory: {type: hold, position: [1e12, 0, 1]}"), "", "position: farther than 1e6 m"},
+        Hostile{"PathWaypointFarAway", good_drone("trajectory: {type: path, waypoints: [[0, 0, 1], [1e9, 0, 1]], times: [0, 2]}"), "",
+                "waypoints: a waypoint farther than 1e6 m"},
+        Hostile{"RotorStuckBeyondWmax", kGood + "events:\n  - {t: 0.5, drone: d0, fault: {rotor: 1, stuck_at: 1e9}}\n", "",
+                "stuck_at: beyond the model's w_max"},
+        Hostile{"FormationUnderTheGround",
+                "name: h\ngroups:\n  - {name: g, count: 4, model: seed_quad, layout: grid, spacing: 1, altitude: 1}\n"
+                "events:\n  - {t: 1, group: g, formation: {layout: grid, spacing: 1, altitude: -5, transit: 2}}\n",
+                "", "altitude: puts a slot below the ground"},
         Hostile{"GuiSpeedOutOfRange", "", "", "--speed: must be between 0.1 and 10", {}, "gui {scene} --speed 50"},
         Hostile{"GuiRenderScaleOutOfRange", "", "", "--render-scale: must be between 0.25 and 1", {}, "gui {scene} --render-scale 2"},
         Hostile{"GuiScreenshotWithoutFrames", "", "", "--screenshot: needs --max-frames", {}, "gui {scene} --screenshot {dir}/s.png"},
