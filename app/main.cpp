@@ -60,8 +60,12 @@ int run_command(const dronesim::cli::Invocation& inv) {
   long end_tick = -1;
   std::vector<dronesim::InputEvent> recorded;
   if (!args.replay.empty()) {
-    recorded = dronesim::read_recording(args.replay, end_tick);
-    if (!args.duration) opt.end_tick = end_tick;
+    recorded = dronesim::read_recording(args.replay, end_tick, scene.name);
+    if (!args.duration) {
+      // The replay runs to its end tick: the budget is checked against that.
+      dronesim::check_budget(scene, dronesim::estimate_cost(scene, static_cast<double>(end_tick), true), args.budget);
+      opt.end_tick = end_tick;
+    }
   }
   // Scripted input and replays go through the interaction layer, in the pixel space of the
   // scene's camera at --size, with or without frames.

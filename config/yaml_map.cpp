@@ -74,16 +74,21 @@ InputError::InputError(const std::string& file, int line, int col, const std::st
       field_(field),
       message_(what) {}
 
-YAML::Node load_yaml_file(const std::string& path) {
-  // Refused before reading: a device or pipe (/dev/zero reads forever) and oversized files.
+void check_input_file(const std::string& path, std::uintmax_t max_bytes) {
+  // Refused before reading: a device or pipe (/dev/zero reads forever, a FIFO blocks) and
+  // oversized files.
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
     throw InputError(path, 1, 1, "file", "not a regular file");
   }
-  if (!ec && std::filesystem::exists(status) && std::filesystem::file_size(path, ec) > kMaxInputBytes) {
-    throw InputError(path, 1, 1, "file", "larger than the " + std::to_string(kMaxInputBytes >> 20) + " MiB limit for input files");
+  if (!ec && std::filesystem::exists(status) && std::filesystem::file_size(path, ec) > max_bytes) {
+    throw InputError(path, 1, 1, "file", "larger than the " + std::to_string(max_bytes >> 20) + " MiB limit for input files");
   }
+}
+
+YAML::Node load_yaml_file(const std::string& path) {
+  check_input_file(path, kMaxInputBytes);
   std::ifstream in(path);
   if (!in) throw InputError(path, 1, 1, "file", std::string("cannot read: ") + std::strerror(errno));
   std::stringstream text;

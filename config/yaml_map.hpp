@@ -37,6 +37,10 @@ class InputError : public std::runtime_error {
 /// Input files (scenes, models, linear systems, recordings) larger than this are refused.
 inline constexpr std::uintmax_t kMaxInputBytes = 16u << 20;
 
+/// Throws InputError (FILE:1:1: file: ...) unless `path` is a regular file (not a device or a
+/// pipe) of at most max_bytes; a missing file is left to the reader to report.
+void check_input_file(const std::string& path, std::uintmax_t max_bytes);
+
 /// Loads a YAML file (one document, a regular file within kMaxInputBytes); unreadable files,
 /// syntax errors, duplicate keys and second documents become InputError.
 YAML::Node load_yaml_file(const std::string& path);

@@ -475,7 +475,8 @@ void Interaction::record(const InputEvent& e) {
   recording_->flush();
 }
 
-std::vector<InputEvent> read_recording(const std::string& path, long& end_tick) {
+std::vector<InputEvent> read_recording(const std::string& path, long& end_tick, const std::string& scene_name) {
+  check_input_file(path, kMaxRecordingBytes);
   std::ifstream in(path);
   if (!in) throw InputError(path, 1, 1, "file", "cannot read the recording");
   std::vector<InputEvent> events;
@@ -496,12 +497,21 @@ std::vector<InputEvent> read_recording(const std::string& path, long& end_tick) 
     if (!header) {
       if (!j.contains("dronesim_recording")) fail("dronesim_recording", "not a dronesim recording (no header line)");
       if (j["dronesim_recording"] != kRecordingVersion) fail("dronesim_recording", "unknown version");
+      // Made on another scene, its clicks and ticks mean something else.
+      if (!scene_name.empty() && j.contains("scene") && j["scene"].is_string() && j["scene"].get<std::string>() != scene_name) {
+        fail("scene", "recorded on scene '" + j["scene"].get<std::string>() + "', not '" + scene_name + "'");
+      }
       header = true;
       continue;
     }
+    if (end_tick >= 0) fail("end", "events after the end line");
     try {
       InputEvent e;
       e.tick = j.at("tick").get<long>();
+      // Session ticks only move forward: a negative or earlier tick is not a recording's.
+      if (e.tick < 0) fail("tick", "negative");
+      if (e.tick > static_cast<long>(kMaxTicks)) fail("tick", "past the limit of 1e12 physics ticks");
+      if (!events.empty() && e.tick < events.back().tick) fail("tick", "earlier than the event before it (ticks must not go backwards)");
       const std::string kind = j.at("kind").get<std::string>();
       const auto vec = [&](const char* key, int size) {
         const std::vector<double> v = j.at(key).get<std::vector<double>>();

@@ -129,7 +129,10 @@ class Interaction final : public TickListener {
 };
 
 /// Reads a recording written by Interaction::record_to; `end_tick` gets its last tick.
-/// Throws InputError (FILE:LINE:COL: FIELD: ...) on a malformed file.
-std::vector<InputEvent> read_recording(const std::string& path, long& end_tick);
+/// Throws InputError (FILE:LINE:COL: FIELD: ...) on a malformed file: not a regular file (or
+/// over kMaxRecordingBytes), made on another scene than `scene_name` (when given), ticks that
+/// are negative or go backwards, an end tick before the last event or past kMaxTicks.
+std::vector<InputEvent> read_recording(const std::string& path, long& end_tick, const std::string& scene_name = "");
+inline constexpr std::uintmax_t kMaxRecordingBytes = 256u << 20;
 
 }  // namespace dronesim

@@ -197,6 +197,7 @@ struct Hostile {
   std::string model = {};  ///< written beside the scene as m.yaml
   /// {scene}: the scene's path, {out}: an output folder, {dir}: the test's folder.
   std::string command = "run {scene} --out {out}";
+  std::string recording = {};  ///< written beside the scene as r.jsonl (for --replay {dir}/r.jsonl)
 };
 
 /// `text` with `from` replaced by `to` (once).
@@ -244,6 +245,11 @@ std::string good_drone(const std::string& fields) {
 const std::string kUsesModel = "name: q\ndrones:\n  - {name: d0, model: m.yaml, position: [0, 0, 1]}\n";
 const std::string kSystem = "A: [[0, 1], [0, 0]]\nB: [[0], [1]]\nQ: [1, 1]\nR: [1]\n";
 const std::string kAnalyze = "analyze {scene}";
+/// A recording of the default scene with these event lines (and an end line).
+std::string recording(const std::string& events, long end = 100, const std::string& scene = "default") {
+  return "{\"dronesim_recording\":1,\"scene\":\"" + scene + "\",\"seed\":0}\n" + events + "{\"kind\":\"end\",\"tick\":" + std::to_string(end) + "}\n";
+}
+const std::string kReplay = "run {scene} --out {out} --replay {dir}/r.jsonl";
 
 }  // namespace
 
@@ -252,6 +258,7 @@ TEST_P(HostileInput, OneLineExitTwoNothingWritten) {
   dronesim::test::TempDir dir("hostile");
   const std::string scene = h.scene.empty() ? dronesim::test::source_path("scenes/default.yaml") : dir.write("s.yaml", h.scene);
   if (!h.model.empty()) dir.write("m.yaml", h.model);
+  if (!h.recording.empty()) dir.write("r.jsonl", h.recording);
   const auto before = std::distance(std::filesystem::directory_iterator(dir.str()), {});
   const Result r = run_cli(with_placeholders(h.command + " " + h.args, scene, dir.str()), dir.str());
   EXPECT_EQ(r.status, 2) << r.err;
@@ -401,6 +408,15 @@ INSTANTIATE_TEST_SUITE_P(
                 "name: h\ngroups:\n  - {name: g, count: 4, model: seed_quad, layout: grid, spacing: 1, altitude: 1}\n"
                 "events:\n  - {t: 1, group: g, formation: {layout: grid, spacing: 1, altitude: -5, transit: 2}}\n",
                 "", "altitude: puts a slot below the ground"},
+        // Replays (reliability II, class 3): ticks that go backwards or below zero, another
+        // scene's recording, an end past the tick limit or over the run budget.
+        Hostile{"ReplayTicksGoBackwards", "", "", "tick: earlier than the event before it", {}, kReplay,
+                recording("{\"tick\":50,\"kind\":\"key\",\"key\":\"space\"}\n{\"tick\":10,\"kind\":\"key\",\"key\":\"space\"}\n")},
+        Hostile{"ReplayNegativeTick", "", "", "tick: negative", {}, kReplay, recording("{\"tick\":-5,\"kind\":\"key\",\"key\":\"space\"}\n")},
+        Hostile{"ReplayOfAnotherScene", "", "", "scene: recorded on scene 'some_other_scene', not 'default'", {}, kReplay,
+                recording("", 100, "some_other_scene")},
+        Hostile{"ReplayEndPastTheTickLimit", "", "", "tick: past the limit of 1e12 physics ticks", {}, kReplay, recording("", 1000000000000000000L)},
+        Hostile{"ReplayEndOverTheBudget", "", "", "--max-work", {}, kReplay, recording("", 100000000000L)},
         Hostile{"GuiSpeedOutOfRange", "", "", "--speed: must be between 0.1 and 10", {}, "gui {scene} --speed 50"},
         Hostile{"GuiRenderScaleOutOfRange", "", "", "--render-scale: must be between 0.25 and 1", {}, "gui {scene} --render-scale 2"},
         Hostile{"GuiScreenshotWithoutFrames", "", "", "--screenshot: needs --max-frames", {}, "gui {scene} --screenshot {dir}/s.png"},

@@ -2,6 +2,8 @@
 // same path as the panel, refusals, and record -> replay giving identical telemetry.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 
 #include "config/yaml_map.hpp"
@@ -449,4 +451,19 @@ TEST(Pacing, RealTimeSpeedCapAndBudget) {
   EXPECT_EQ(p.advance(session, 0.05, frozen), 0);
   EXPECT_EQ(session.world().tick(), paused_at);
   EXPECT_EQ(p.ticks_due, 0.0);
+}
+
+TEST(Recording, AFifoIsRefusedBeforeItIsRead) {
+  // A pipe given as a recording used to block the run for ever (reading waits for a writer):
+  // recordings get the regular-file check the scenes have.
+  test::TempDir dir("fifo");
+  const std::string fifo = dir.str() + "/r.jsonl";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  long end = 0;
+  try {
+    read_recording(fifo, end);
+    FAIL() << "a FIFO was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("file: not a regular file"), std::string::npos) << e.what();
+  }
 }
