@@ -67,8 +67,7 @@ void check_overlaps(const Scene& s, const std::vector<PositionSource>& sources, 
   for (std::size_t i = 0; i < s.drones.size() && far == s.drones.size(); ++i) {
     if (s.drones[i].init.p_W.cwiseAbs().maxCoeff() > kMaxCoordinate) far = i;
   }
-  const std::vector<DroneDesc> near(s.drones.begin(), s.drones.begin() + static_cast<long>(far));
-  if (const auto hit = first_overlap(near)) {
+  if (const auto hit = first_overlap(s.drones, far)) {
     fail(hit->first, "overlaps drone '" + s.drones[hit->second].name + "' (their collision boxes intersect)");
   }
   if (far < s.drones.size()) fail(far, "farther than 1e6 m from the origin");
@@ -516,7 +515,8 @@ void read_formation_event(const YamlMap& e, Scene& s, double t, long tick, std::
   const std::vector<Eigen::Vector3d> next = read_slots(f, n);
   if (s.world.ground) {
     for (const Eigen::Vector3d& p : next) {
-      if (p.z() < 0.0) f.fail(f.has("altitude") ? "altitude" : "layout", "puts a slot below the ground (z = " + ctrl::format_number(p.z()) + " m)");
+      if (p.z() < 0.0)
+        f.fail(f.has("altitude") ? "altitude" : "layout", "puts a slot below the ground (z = " + ctrl::format_number(p.z()) + " m)");
     }
   }
   const double transit = f.positive("transit");

@@ -60,11 +60,12 @@ std::vector<Eigen::Vector3d> layout_slots(const LayoutDesc& g, std::size_t count
   return out;
 }
 
-std::optional<std::pair<std::size_t, std::size_t>> first_overlap(const std::vector<DroneDesc>& drones) {
+std::optional<std::pair<std::size_t, std::size_t>> first_overlap(const std::vector<DroneDesc>& drones, std::size_t count) {
+  const std::size_t n = std::min(count, drones.size());
   double cell = 1e-3;
-  for (const DroneDesc& d : drones) cell = std::max(cell, 2.0 * d.model->collision_half_extents.maxCoeff());
+  for (std::size_t i = 0; i < n; ++i) cell = std::max(cell, 2.0 * drones[i].model->collision_half_extents.maxCoeff());
   CellGrid grid(cell);
-  for (std::size_t i = 0; i < drones.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const DroneDesc& a = drones[i];
     const CellGrid::Key k = grid.key(a.init.p_W);
     std::optional<std::size_t> hit;

@@ -36,10 +36,11 @@ struct LayoutDesc {
 /// the box is too small it returns nothing and `why` says so. Points give as many as they are.
 std::vector<Eigen::Vector3d> layout_slots(const LayoutDesc& layout, std::size_t count, std::string& why);
 
-/// The first drone (in order) whose level collision box intersects an earlier drone's, with
-/// that earlier one: (i, j), j < i. Linear time (a cell grid as wide as the largest box). Start
+/// Among the first `count` drones (all of them by default), the first (in order) whose level
+/// collision box intersects an earlier drone's, with that earlier one: (i, j), j < i. Linear time (a cell grid as wide as the largest box). Start
 /// positions must be within about 1e15 box widths of the origin.
-std::optional<std::pair<std::size_t, std::size_t>> first_overlap(const std::vector<DroneDesc>& drones);
+std::optional<std::pair<std::size_t, std::size_t>> first_overlap(const std::vector<DroneDesc>& drones,
+                                                                 std::size_t count = static_cast<std::size_t>(-1));
 
 /// A formation change of a group at time t (tick): each member's slot in `slots` (where it is,
 /// by the scene's script) is assigned one of `next` by least total distance (the Hungarian
