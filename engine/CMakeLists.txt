@@ -14,9 +14,15 @@ add_library(dronesim_engine
   runner.cpp
   analyze.cpp
   ziegler_nichols.cpp
+  mesh.cpp
+  obstacles.cpp
+  sensor_desc.cpp
+  dryden.cpp
+  sensors.cpp
 )
 target_include_directories(dronesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(dronesim_engine PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")
 find_package(Threads REQUIRED)
-target_link_libraries(dronesim_engine PUBLIC dronesim_drones nlohmann_json::nlohmann_json Threads::Threads)
+find_package(assimp REQUIRED)
+target_link_libraries(dronesim_engine PUBLIC dronesim_drones nlohmann_json::nlohmann_json Threads::Threads PRIVATE assimp::assimp)
 

@@ -11,6 +11,7 @@
 #include "controllers/lqr.hpp"
 #include "config/controller_config.hpp"
 #include "config/yaml_map.hpp"
+#include "engine/obstacles.hpp"
 #include "engine/swarm.hpp"
 #include "engine/tunable.hpp"
 
@@ -244,6 +245,30 @@ void read_header(const YamlMap& top, const std::string& path, Scene& s) {
   s.seed = static_cast<std::uint64_t>(seed);
 }
 
+/// `dryden: {intensity: light|moderate|severe}` or `dryden: {w20: m/s}`.
+DrydenDesc read_dryden(const YamlMap& wind) {
+  const YamlMap d = wind.map("dryden");
+  DrydenDesc out;
+  out.enabled = true;
+  if (d.has("intensity") == d.has("w20")) d.fail("intensity", "give either intensity (light, moderate, severe) or w20 (m/s)");
+  if (d.has("w20")) {
+    out.w20 = d.non_negative("w20");
+    if (out.w20 > 100.0) d.fail("w20", "at most 100 m/s");
+  } else {
+    out.intensity = d.string("intensity");
+    constexpr double kKnot = 1852.0 / 3600.0;  // m/s
+    if (out.intensity == "light") out.w20 = 15.0 * kKnot;
+    else if (out.intensity == "moderate") out.w20 = 30.0 * kKnot;
+    else if (out.intensity == "severe") out.w20 = 45.0 * kKnot;
+    else d.fail("intensity", "unknown intensity '" + out.intensity + "' (expected light, moderate or severe)");
+  }
+  if (wind.has("turbulence") && wind.number("turbulence") > 0.0) {
+    wind.fail("turbulence", "give either turbulence (Ornstein-Uhlenbeck gusts) or dryden, not both");
+  }
+  d.finish();
+  return out;
+}
+
 void read_world(const YamlMap& w, Scene& s) {
   s.world.physics_hz = w.positive("physics_hz", s.world.physics_hz);
   if (s.world.physics_hz > 1e6) w.fail("physics_hz", "must be at most 1e6 Hz");
@@ -272,6 +297,7 @@ void read_world(const YamlMap& w, Scene& s) {
     s.world.wind.velocity = wind.vec3("velocity", s.world.wind.velocity);
     s.world.wind.turbulence = wind.non_negative("turbulence", 0.0);
     s.world.wind.turbulence_tau = wind.positive("turbulence_tau", 1.0);
+    if (wind.has("dryden")) s.world.wind.dryden = read_dryden(wind);
     wind.finish();
   }
   w.finish();
@@ -334,6 +360,8 @@ DroneDesc read_drone(const YamlMap& d, std::size_t i, const std::string& path, c
     dd.trajectory = read_trajectory(d.map("trajectory"), dd.init.p_W, 0.0);
   }
 
+  if (d.has("sensors")) dd.sensors = read_sensors(d, "sensors", s.world.physics_hz);
+
   dd.controller = dd.model->controller;
   if (d.has("controller")) read_controller_config(d, "controller", dd.controller);
   const char* where = d.has("controller") ? "controller" : "model";
@@ -349,11 +377,13 @@ DroneDesc read_drone(const YamlMap& d, std::size_t i, const std::string& path, c
 }
 
 /// A layout's keys (a group's, or a formation change's). Errors at their place.
-LayoutDesc read_layout(const YamlMap& g) {
+/// `altitude` defaults to `default_altitude`; a circle's radius is at `radius_key` (obstacles
+/// have a radius of their own).
+LayoutDesc read_layout(const YamlMap& g, double default_altitude = 1.0, const char* radius_key = "radius") {
   LayoutDesc out;
   const std::string layout = g.string("layout", "grid");
   const Eigen::Vector3d center = g.vec3("center", Eigen::Vector3d::Zero());
-  const double altitude = g.number("altitude", 1.0);
+  const double altitude = g.number("altitude", default_altitude);
   out.base = Eigen::Vector3d(center.x(), center.y(), center.z() + altitude);
   if (layout == "grid" || layout == "line") {
     out.kind = layout == "grid" ? LayoutDesc::Kind::grid : LayoutDesc::Kind::line;
@@ -361,7 +391,7 @@ LayoutDesc read_layout(const YamlMap& g) {
   } else if (layout == "circle" || layout == "helix") {
     out.kind = layout == "circle" ? LayoutDesc::Kind::circle : LayoutDesc::Kind::helix;
     out.spacing = g.positive("spacing", 1.0);
-    if (g.has("radius")) out.radius = g.positive("radius");
+    if (g.has(radius_key)) out.radius = g.positive(radius_key);
     if (out.kind == LayoutDesc::Kind::helix) {
       out.rise = g.number("rise", 0.3);
       out.per_turn = g.positive("per_turn", 8.0);
@@ -385,8 +415,9 @@ LayoutDesc read_layout(const YamlMap& g) {
 }
 
 /// The slots of the layout at `g`, in order. Errors at the group's keys.
-std::vector<Eigen::Vector3d> read_slots(const YamlMap& g, std::size_t count) {
-  const LayoutDesc layout = read_layout(g);
+std::vector<Eigen::Vector3d> read_slots(const YamlMap& g, std::size_t count, double default_altitude = 1.0,
+                                        const char* radius_key = "radius") {
+  const LayoutDesc layout = read_layout(g, default_altitude, radius_key);
   std::string why;
   std::vector<Eigen::Vector3d> out = layout_slots(layout, count, why);
   if (!why.empty()) g.fail("box", why);
@@ -415,7 +446,7 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
   }
   // The keys every drone of the group shares, copied into each drone's own map.
   YAML::Node shared(YAML::NodeType::Map);
-  for (const char* k : {"model", "controller", "trajectory", "color", "yaw", "ground_effect", "rotor_speed"}) {
+  for (const char* k : {"model", "controller", "trajectory", "color", "yaw", "ground_effect", "rotor_speed", "sensors"}) {
     if (g.has(k)) shared[k] = g.get(k);
   }
   // overrides: {INDEX: {drone keys}}: one drone of the group differs (a colour, a gain, a slot).
@@ -458,6 +489,107 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
   g.finish();
 }
 
+/// One entry of `obstacles:`; with `count`, that many copies standing on a layout's slots
+/// (their lowest point at the slot), named NAME_000, NAME_001, ...
+void read_obstacle(const YamlMap& o, const std::string& path, Scene& s, std::map<std::string, std::shared_ptr<const TriangleMesh>>& meshes,
+                   std::set<std::string>& names) {
+  ObstacleDesc d;
+  d.name = o.string("name", "obstacle" + std::to_string(s.obstacles.size()));
+  if (d.name.empty() || d.name.find_first_of(",\"/\\") != std::string::npos || has_control(d.name)) {
+    o.fail("name", "must not be empty nor contain commas, quotes, slashes or control characters");
+  }
+  const std::string shape = o.string("shape");
+  const auto length = [&](const char* key) {
+    const double v = o.positive(key);
+    if (v > 1e4) o.fail(key, "more than 10 km");
+    return v;
+  };
+  double half_height = 0.0;  // from the centre down to the lowest point (standing on a slot)
+  if (shape == "box") {
+    d.shape = ObstacleDesc::Shape::box;
+    d.size = o.vec3("size");
+    if ((d.size.array() <= 0.0).any() || d.size.maxCoeff() > 1e4) o.fail("size", "side lengths must be positive, at most 10 km");
+    half_height = 0.5 * d.size.z();
+  } else if (shape == "cylinder") {
+    d.shape = ObstacleDesc::Shape::cylinder;
+    d.radius = length("radius");
+    d.height = length("height");
+    half_height = 0.5 * d.height;
+  } else if (shape == "sphere") {
+    d.shape = ObstacleDesc::Shape::sphere;
+    d.radius = length("radius");
+    half_height = d.radius;
+  } else if (shape == "mesh") {
+    d.shape = ObstacleDesc::Shape::mesh;
+    const std::string file = o.string("file");
+    const double scale = o.positive("scale", 1.0);
+    if (scale > 1e4) o.fail("scale", "at most 1e4");
+    // Relative to the scene's folder, else to the working directory, else an asset (assets/...).
+    std::string found = (fs::path(path).parent_path() / file).string();
+    if (!fs::exists(found)) found = fs::exists(file) ? file : find_asset(file.starts_with("assets/") ? file.substr(7) : file, path);
+    if (found.empty() || !fs::is_regular_file(found)) o.fail("file", "no mesh file '" + file + "'");
+    check_input_file(found, kMaxInputBytes);
+    const std::string key = found + "@" + ctrl::format_number(scale);
+    auto it = meshes.find(key);
+    if (it == meshes.end()) {
+      try {
+        it = meshes.emplace(key, std::make_shared<const TriangleMesh>(load_triangle_mesh(found, scale))).first;
+      } catch (const std::runtime_error& e) {
+        o.fail("file", e.what());
+      }
+    }
+    d.mesh = it->second;
+    if (d.mesh->bounds().sizes().maxCoeff() > 1e4) o.fail("scale", "the mesh is more than 10 km across");
+    half_height = -static_cast<double>(d.mesh->bounds().min().z());
+  } else {
+    o.fail("shape", "unknown shape '" + shape + "' (expected box, cylinder, sphere or mesh)");
+  }
+  d.q_WO = read_attitude(o);
+  d.color = o.vec3("color", d.color);
+  if ((d.color.array() < 0.0).any() || (d.color.array() > 1.0).any()) o.fail("color", "components must be in [0, 1]");
+  std::vector<Eigen::Vector3d> centres;
+  if (o.has("count")) {
+    if (o.has("position")) o.fail("position", "with count, the layout places them (center, altitude)");
+    const int count = o.positive_int("count");
+    if (count > 100000) o.fail("count", "at most 100000 obstacles");
+    for (const Eigen::Vector3d& slot : read_slots(o, static_cast<std::size_t>(count), 0.0, "layout_radius")) {
+      centres.push_back(slot + Eigen::Vector3d(0.0, 0.0, half_height));
+    }
+  } else {
+    for (const char* k : {"layout", "box", "spacing", "seed", "center", "altitude", "points", "layout_radius"}) {
+      if (o.has(k)) o.fail(k, "belongs to a layout, which needs count");
+    }
+    centres.push_back(o.vec3("position"));
+  }
+  const YAML::Node trajectory = o.get("trajectory");
+  const int width = std::max(3, static_cast<int>(std::to_string(centres.size() - 1).size()));
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    ObstacleDesc one = d;
+    if (o.has("count")) {
+      std::string index = std::to_string(k);
+      index.insert(0, static_cast<std::size_t>(width) - index.size(), '0');
+      one.name = d.name + "_" + index;
+    }
+    if (!names.insert(one.name).second) o.fail("name", "duplicate obstacle name '" + one.name + "'");
+    one.position = centres[k];
+    if (!(one.position.cwiseAbs().maxCoeff() <= kMaxCoordinate)) o.fail("position", "farther than 1e6 m from the origin");
+    if (trajectory) one.trajectory = read_trajectory(o.map("trajectory"), one.position, 0.0);
+    s.obstacles.push_back(std::move(one));
+  }
+  if (s.obstacles.size() > 100000) o.fail("count", "more than 100000 obstacles in the scene");
+  o.finish();
+}
+
+void read_obstacles(const YamlMap& top, const std::string& path, Scene& s) {
+  const YAML::Node list = top.get("obstacles");
+  if (!list.IsSequence()) top.fail("obstacles", "expected a list of obstacles");
+  std::map<std::string, std::shared_ptr<const TriangleMesh>> meshes;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    read_obstacle(YamlMap(list[i], path, "obstacles[" + std::to_string(i) + "]"), path, s, meshes, names);
+  }
+}
+
 /// `wind`: the world's wind changes (a gust, a calm), for every drone, so no drone key.
 EventDesc read_wind_event(const YamlMap& e, const Scene& s, double t, long tick) {
   EventDesc ev;
@@ -468,6 +600,7 @@ EventDesc read_wind_event(const YamlMap& e, const Scene& s, double t, long tick)
   ev.wind.velocity = wind.vec3("velocity", s.world.wind.velocity);
   ev.wind.turbulence = wind.non_negative("turbulence", s.world.wind.turbulence);
   ev.wind.turbulence_tau = wind.positive("turbulence_tau", s.world.wind.turbulence_tau);
+  ev.wind.dryden = wind.has("dryden") ? read_dryden(wind) : s.world.wind.dryden;
   if (wind.has("front")) {
     // A gust front sweeping through: {direction, speed, from}.
     const YamlMap f = wind.map("front");
@@ -673,6 +806,14 @@ Scene load_scene(const YAML::Node& root, const std::string& path) {
     read_group(YamlMap(groups[g], path, "groups[" + std::to_string(g) + "]"), path, s, parts, names, sources);
   if (s.drones.size() > kMaxDrones) top.fail(groups ? "groups" : "drones", "more than 1e6 drones");
   check_overlaps(s, sources, path);
+  if (top.has("obstacles")) {
+    read_obstacles(top, path, s);
+    if (const auto hit = first_drone_inside(s.drones, s.obstacles)) {
+      const PositionSource& where = sources[hit->first];
+      throw InputError(path, where.mark.line >= 0 ? where.mark.line + 1 : 1, where.mark.column >= 0 ? where.mark.column + 1 : 1,
+                       where.field, "starts inside obstacle '" + s.obstacles[hit->second].name + "'");
+    }
+  }
 
   if (top.has("events")) read_events(top, path, s);
   if (top.has("camera")) read_camera(top.map("camera"), s);

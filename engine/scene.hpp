@@ -18,13 +18,23 @@ class Node;
 #include "drones/quadrotor.hpp"
 #include "engine/downwash.hpp"
 #include "engine/input.hpp"
+#include "engine/mesh.hpp"
+#include "engine/sensor_desc.hpp"
 
 namespace dronesim {
+
+/// MIL-F-8785C low-altitude Dryden turbulence (engine/dryden.hpp), per drone.
+struct DrydenDesc {
+  bool enabled = false;
+  double w20 = 0.0;  ///< wind speed at 20 ft, m/s (light 15 kt, moderate 30 kt, severe 45 kt)
+  std::string intensity;  ///< light | moderate | severe, or "" when w20 was given
+};
 
 struct WindDesc {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< steady wind, m/s, world frame
   double turbulence = 0.0;                             ///< std. dev. of the gust component per axis, m/s (0: none)
   double turbulence_tau = 1.0;                         ///< correlation time of the gusts (Ornstein-Uhlenbeck), s
+  DrydenDesc dryden;                                   ///< instead of the Ornstein-Uhlenbeck gusts
 };
 
 struct WorldDesc {
@@ -62,6 +72,24 @@ struct DroneDesc {
   /// loader (which must check it exists) and reused by the World.
   std::shared_ptr<const ctrl::LqrDesign> lqr_design;
   std::optional<TrajectoryDesc> trajectory;  ///< flown from its start instead of `target`
+  std::vector<SensorDesc> sensors;           ///< its own, then its model's defaults
+};
+
+/// A static (or, with a trajectory, kinematic) body in the world (scenes/README.md "Obstacles").
+struct ObstacleDesc {
+  enum class Shape { box, cylinder, sphere, mesh };
+  std::string name;
+  Shape shape = Shape::box;
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();  ///< box: full side lengths, m
+  double radius = 0.5;                             ///< cylinder, sphere, m
+  double height = 1.0;                             ///< cylinder (along its z), m
+  std::shared_ptr<const TriangleMesh> mesh;        ///< mesh: its triangles, already scaled
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();            ///< the shape's centre (mesh: its origin), m
+  Eigen::Quaterniond q_WO = Eigen::Quaterniond::Identity();      ///< attitude
+  Eigen::Vector3d color = Eigen::Vector3d(0.6, 0.6, 0.65);       ///< RGB in [0, 1]
+  std::optional<TrajectoryDesc> trajectory;                      ///< moves its centre (kinematic); attitude kept
+  /// The radius of a sphere about `position` holding the whole shape, m.
+  double bounding_radius() const;
 };
 
 struct EventDesc {
@@ -117,12 +145,16 @@ struct Scene {
   std::uint64_t seed = 0;               ///< random seed (turbulence)
   WorldDesc world;
   std::vector<DroneDesc> drones;
+  std::vector<ObstacleDesc> obstacles;
   std::vector<EventDesc> events;  ///< sorted by tick, stable
   std::vector<GroupDesc> groups;
   std::vector<InputEvent> inputs;  ///< scripted input (click, key, set, select), sorted by tick
   CameraDesc camera;
 
   int drone_index(const std::string& drone_name) const;  ///< -1 if absent
+  /// Segmentation ids (cameras/ids.json): 0 sky, 1 ground, 2.. obstacles in order, then drones.
+  int obstacle_id(std::size_t obstacle) const { return 2 + static_cast<int>(obstacle); }
+  int drone_id(std::size_t drone) const { return 2 + static_cast<int>(obstacles.size() + drone); }
 };
 
 /// Runs longer than this many physics ticks are refused (float-to-integer conversions stay exact).

@@ -28,6 +28,9 @@ DroneSummary summarise(const DroneRuntime& d, const ctrl::MetricsAccumulator& m)
   s.crash_reason = d.crash_reason;
   s.crash_time_s = d.crash_time;
   s.collisions = d.collisions;
+  s.obstacle_collisions = d.obstacle_collisions;
+  s.first_obstacle = d.first_obstacle;
+  s.first_obstacle_time_s = d.first_obstacle_time;
   s.state_cost = d.controller->diagnostics().state_cost;
   s.control_cost = d.controller->diagnostics().control_cost;
   return s;
@@ -47,6 +50,9 @@ Session::Session(const Scene& scene, const SessionOptions& options)
     std::filesystem::create_directories(options.out_dir);
     telemetry_ = std::make_unique<TelemetryWriter>(options.out_dir + "/telemetry.csv");
   }
+  sensors_ = std::make_unique<SensorSystem>(*world_, seed_, options.out_dir);
+  if (sensors_->empty()) sensors_.reset();
+  else sensors_->sample(*world_);
   log();
 }
 
@@ -95,6 +101,10 @@ void Session::apply(const Command& command) {
           w.reset();
           for (ctrl::MetricsAccumulator& m : metrics_) m = ctrl::MetricsAccumulator{};
           separation_ = SeparationTracker{};
+          if (sensors_) {
+            sensors_->restart(w);
+            sensors_->sample(w);
+          }
           if (telemetry_) {
             telemetry_->restart();
             // Said, not silent: the files held the run so far, and it is gone.
@@ -116,6 +126,7 @@ bool Session::step() {
   single_step_ = false;
   world_->step();
   ++ticks_;
+  if (sensors_) sensors_->sample(*world_);
   if (world_->tick() % log_every_ == 0) log();
   frames();
   return true;
@@ -196,6 +207,7 @@ RunSummary Session::finish(bool interrupted) {
     const std::string summary_tmp = write_temporary(summary_path, to_json(s).dump(2) + "\n");
     try {
       telemetry_->commit();
+      if (sensors_) sensors_->commit();
     } catch (...) {
       std::remove(summary_tmp.c_str());
       throw;
@@ -237,6 +249,9 @@ nlohmann::json to_json(const RunSummary& s) {
     o["crash_reason"] = d.crashed ? nlohmann::json(d.crash_reason) : nlohmann::json(nullptr);
     o["crash_time_s"] = d.crashed ? nlohmann::json(d.crash_time_s) : nlohmann::json(nullptr);
     o["collisions"] = d.collisions;
+    o["obstacle_collisions"] = d.obstacle_collisions;
+    o["first_obstacle_hit"] = d.first_obstacle.empty() ? nlohmann::json(nullptr)
+                                                       : nlohmann::json({{"obstacle", d.first_obstacle}, {"t", d.first_obstacle_time_s}});
     if (d.controller == "lqr") {
       o["lqr_cost"] = {{"state", d.state_cost}, {"control", d.control_cost}, {"total", d.state_cost + d.control_cost}};
     }

@@ -15,6 +15,7 @@
 
 #include "controllers/metrics.hpp"
 #include "engine/separation.hpp"
+#include "engine/sensors.hpp"
 #include "engine/scene.hpp"
 #include "engine/world.hpp"
 
@@ -100,6 +101,9 @@ struct DroneSummary {
   std::string crash_reason;
   double crash_time_s = -1.0;
   int collisions = 0;
+  int obstacle_collisions = 0;
+  std::string first_obstacle;        ///< "" when it hit none
+  double first_obstacle_time_s = -1.0;
   double state_cost = 0.0;    ///< LQR only: integral of x^T Q x
   double control_cost = 0.0;  ///< LQR only: integral of u^T R u
 };
@@ -162,6 +166,8 @@ class Session {
   bool input_pending() const;
   /// The end-of-run metrics so far, fed at the log rate (bounded memory however long the run).
   const ctrl::MetricsAccumulator& metrics(std::size_t drone) const { return metrics_[drone]; }
+  /// The ray-cast sensors and IMUs (null when no drone has one).
+  const SensorSystem* sensors() const { return sensors_.get(); }
   /// Messages from commands the world refused (e.g. an LQR design with no solution), oldest first.
   const std::vector<std::string>& messages() const { return messages_; }
 
@@ -183,6 +189,7 @@ class Session {
   SessionOptions options_;
   std::unique_ptr<World> world_;
   std::unique_ptr<TelemetryWriter> telemetry_;
+  std::unique_ptr<SensorSystem> sensors_;
   std::vector<ctrl::MetricsAccumulator> metrics_;
   SeparationTracker separation_;
   std::vector<Eigen::Vector3d> log_positions_;  ///< log()'s scratch, kept to spare an allocation per sample

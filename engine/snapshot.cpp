@@ -30,6 +30,23 @@ Snapshot take_snapshot(const World& world) {
     o.weight = m.mass * world.scene().world.gravity;
     if (d.push_until_tick > world.tick()) o.push_W = d.push_force;
   }
+  const Scene& scene = world.scene();
+  s.obstacles.resize(scene.obstacles.size());
+  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) {
+    const ObstacleDesc& d = scene.obstacles[k];
+    ObstacleSnapshot& o = s.obstacles[k];
+    o.shape = static_cast<ObstacleSnapshot::Shape>(d.shape);
+    o.mesh = d.mesh;
+    o.p_W = world.obstacle_position(k);
+    o.q_WO = d.q_WO;
+    o.scale = d.shape == ObstacleDesc::Shape::box        ? d.size
+              : d.shape == ObstacleDesc::Shape::cylinder ? Eigen::Vector3d(d.radius, d.radius, d.height)
+              : d.shape == ObstacleDesc::Shape::sphere   ? Eigen::Vector3d::Constant(d.radius)
+                                                         : Eigen::Vector3d::Ones();
+    o.color = d.color;
+    o.bounding_radius = d.bounding_radius();
+    o.id = scene.obstacle_id(k);
+  }
   return s;
 }
 

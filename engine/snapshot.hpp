@@ -3,6 +3,7 @@
 #pragma once
 
 #include <deque>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,11 +32,27 @@ struct DroneSnapshot {
   bool selected = false;  ///< set by the GUI
 };
 
+struct TriangleMesh;
+
+/// An obstacle as drawn: a unit shape (or its own mesh) scaled and placed.
+struct ObstacleSnapshot {
+  enum class Shape { box, cylinder, sphere, mesh };
+  Shape shape = Shape::box;
+  std::shared_ptr<const TriangleMesh> mesh;             ///< mesh: its triangles (already scaled)
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();         ///< centre, m
+  Eigen::Quaterniond q_WO = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();       ///< of the unit shape (box: its sides; cylinder: r, r, h; sphere: r, r, r)
+  Eigen::Vector3d color = Eigen::Vector3d::Ones();
+  double bounding_radius = 0.0;                          ///< m, about p_W
+  int id = 0;                                            ///< segmentation id
+};
+
 struct Snapshot {
   double time = 0.0;  ///< s
   bool ground = true;
   Eigen::Vector3d wind = Eigen::Vector3d::Zero();  ///< m/s
   std::vector<DroneSnapshot> drones;
+  std::vector<ObstacleSnapshot> obstacles;
   std::vector<std::vector<Eigen::Vector3f>> trails;  ///< per drone, oldest first (may be empty)
 };
 

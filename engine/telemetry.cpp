@@ -9,7 +9,7 @@ namespace dronesim {
 
 const char* TelemetryWriter::header() {
   return "t,drone,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,x_ref,y_ref,z_ref,w1,w2,w3,w4,"
-         "thrust,tau_x,tau_y,tau_z,att_err,saturated,crashed\n";
+         "thrust,tau_x,tau_y,tau_z,att_err,saturated,crashed,wind_x,wind_y,wind_z\n";
 }
 
 TelemetryWriter::TelemetryWriter(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
@@ -58,7 +58,9 @@ void TelemetryWriter::write(const World& world) {
     for (int k = 0; k < 3; ++k) put(d.last_wrench.torque_B[k]);
     put(d.controller->diagnostics().attitude_error(s.q_WB));
     put(d.last_saturated ? "1" : "0");
-    buffer_ += d.crashed ? "1\n" : "0\n";
+    put(d.crashed ? "1" : "0");
+    for (int k = 0; k < 3; ++k) put(d.air_W[k]);
+    buffer_.back() = '\n';
   }
   if (buffer_.size() > (1 << 20) - 4096) flush();
 }

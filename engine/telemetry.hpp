@@ -1,8 +1,9 @@
 // telemetry.csv: one row per drone per log tick. Columns (SI, world frame except w*):
 //   t,drone,x,y,z,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,x_ref,y_ref,z_ref,w1,w2,w3,w4,
-//   thrust,tau_x,tau_y,tau_z,att_err,saturated,crashed
+//   thrust,tau_x,tau_y,tau_z,att_err,saturated,crashed,wind_x,wind_y,wind_z
 // thrust/tau: the controller's last wrench (N, N*m); att_err: angle to the desired attitude
-// (rad); saturated, crashed: 0/1. Numbers are written shortest-round-trip (std::to_chars), so
+// (rad); saturated, crashed: 0/1; wind_*: the air's velocity at the drone (the steady wind plus
+// its gusts, whichever model), m/s. Numbers are written shortest-round-trip (std::to_chars), so
 // the file is byte-identical for identical runs.
 #pragma once
 

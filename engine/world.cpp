@@ -1,19 +1,13 @@
 #include "engine/world.hpp"
 
+#include "engine/random.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
 namespace dronesim {
 namespace {
-
-/// Standard normal from two uniform draws (Box-Muller): the same numbers on every platform,
-/// unlike std::normal_distribution.
-double standard_normal(std::mt19937_64& rng) {
-  const double u1 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
-  const double u2 = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
 
 /// Checks the body's own numbers (no conversion to a State: this runs every step for every drone).
 bool finite_body(const btRigidBody& b) {
@@ -53,6 +47,10 @@ void World::tear_down() {
     if (d.in_world) dynamics_->removeRigidBody(&d.quad->body());
   }
   if (ground_) dynamics_->removeRigidBody(ground_.get());
+  for (auto& b : obstacle_bodies_) dynamics_->removeRigidBody(b.get());
+  obstacle_bodies_.clear();
+  obstacle_motion_.clear();
+  obstacle_shapes_.clear();
   drones_.clear();
   ground_.reset();
   ground_shape_.reset();
@@ -73,6 +71,7 @@ void World::build() {
   front_dir_.setZero();
   rng_.seed(seed_);
   last_touch_.clear();
+  last_obstacle_touch_.clear();
 
   collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
@@ -92,6 +91,28 @@ void World::build() {
     ground_ = std::make_unique<btRigidBody>(info);
     ground_->setUserIndex(-1);
     dynamics_->addRigidBody(ground_.get());
+  }
+
+  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) {
+    const ObstacleDesc& o = scene.obstacles[k];
+    obstacle_shapes_.push_back(make_obstacle_shape(o));
+    const btTransform start(to_bt(o.q_WO), to_bt(dronesim::obstacle_position(o, 0.0)));
+    // A moving obstacle is kinematic: Bullet reads its pose from the motion state each step and
+    // gives it the velocity that took it there, so contacts with it push drones along.
+    std::unique_ptr<btDefaultMotionState> motion;
+    if (o.trajectory) motion = std::make_unique<btDefaultMotionState>(start);
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, motion.get(), obstacle_shapes_.back().shape.get());
+    info.m_startWorldTransform = start;
+    info.m_friction = 0.5;
+    auto body = std::make_unique<btRigidBody>(info);
+    body->setUserIndex(obstacle_user_index(k));
+    if (o.trajectory) {
+      body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+      body->setActivationState(DISABLE_DEACTIVATION);
+    }
+    dynamics_->addRigidBody(body.get());
+    obstacle_motion_.push_back(std::move(motion));
+    obstacle_bodies_.push_back(std::move(body));
   }
 
   drones_.reserve(scene.drones.size());
@@ -117,9 +138,19 @@ void World::build() {
     r.trajectory = d.trajectory;
     if (r.trajectory && r.trajectory->yaw) r.setpoint.yaw = *r.trajectory->yaw;
     r.position_at_change = d.init.p_W;
+    r.air_W = wind_;
+    if (wind_desc_.dryden.enabled) start_dryden(r, i);
     dynamics_->addRigidBody(&r.quad->body());
     drones_.push_back(std::move(r));
   }
+}
+
+void World::start_dryden(DroneRuntime& d, std::size_t i) {
+  // Each drone its own stream (stream 0 is the world's), drawn in the stationary state.
+  d.wind_rng.seed(stream_seed(seed_, 1 + i));
+  Eigen::Matrix<double, 5, 1> n;
+  for (int k = 0; k < 5; ++k) n[k] = standard_normal(d.wind_rng);
+  d.dryden.start(n);
 }
 
 void World::reset() {
@@ -220,7 +251,11 @@ void World::push(std::size_t i, const Eigen::Vector3d& force_W, double duration)
 }
 
 void World::set_wind(const WindDesc& wind) {
+  const bool was_dryden = wind_desc_.dryden.enabled;
   wind_desc_ = wind;
+  if (wind_desc_.dryden.enabled && !was_dryden) {
+    for (std::size_t i = 0; i < drones_.size(); ++i) start_dryden(drones_[i], i);
+  }
   front_dir_.setZero();  // a wind set by hand is everywhere at once
   if (wind_desc_.turbulence <= 0.0) gust_.setZero();
   wind_ = wind_desc_.velocity + gust_;
@@ -301,8 +336,18 @@ bool World::advance(std::size_t i) {
   // Behind a gust front (or with none) the current wind; ahead of it the old steady one.
   const bool ahead = front_dir_.squaredNorm() > 0.0 &&
                      front_dir_.dot(to_eigen(b.getWorldTransform().getOrigin())) > front_from_ + front_speed_ * (time() - front_t0_);
-  q.apply_forces(ahead ? ahead_wind_ : wind_, pushing ? d.push_force : Eigen::Vector3d::Zero());
+  d.air_W = ahead ? ahead_wind_ : wind_;
+  if (wind_desc_.dryden.enabled) {
+    // The drone's own gusts, by its height and its airspeed through the mean wind.
+    const Eigen::Vector3d p = to_eigen(b.getWorldTransform().getOrigin());
+    const Eigen::Vector3d v = to_eigen(b.getLinearVelocity());
+    const DrydenScales scales = dryden_scales(wind_desc_.dryden.w20, p.z());
+    const Eigen::Vector3d n(standard_normal(d.wind_rng), standard_normal(d.wind_rng), standard_normal(d.wind_rng));
+    d.air_W += gust_frame(d.air_W) * d.dryden.step(scales, (v - d.air_W).norm(), dt_, n);
+  }
+  q.apply_forces(d.air_W, pushing ? d.push_force : Eigen::Vector3d::Zero());
   v_before_[i] = to_eigen(b.getLinearVelocity());
+  w_before_[i] = to_eigen(b.getAngularVelocity());
   return true;
 }
 
@@ -311,6 +356,7 @@ void World::step() {
   update_wind();
 
   v_before_.resize(drones_.size());
+  w_before_.resize(drones_.size());
   diverged_.assign(drones_.size(), 0);
   const auto chunk = [this](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
@@ -327,10 +373,19 @@ void World::step() {
   }
 
   if (downwash_) apply_downwash();
+  if (!obstacle_motion_.empty()) move_obstacles();
 
   // maxSubSteps = 0: exactly one step of dt_, no interpolation, forces cleared afterwards.
   dynamics_->stepSimulation(dt_, 0);
   ++tick_;
+  // What an accelerometer feels: the velocity change over the tick (Bullet's semi-implicit Euler
+  // step adds dt (F + contact forces) / m + dt g to it, so this holds every force exactly).
+  for (std::size_t i = 0; i < drones_.size(); ++i) {
+    DroneRuntime& d = drones_[i];
+    if (!d.in_world) continue;
+    d.accel_W = (to_eigen(d.quad->body().getLinearVelocity()) - v_before_[i]) / dt_;
+    d.angular_accel_W = (to_eigen(d.quad->body().getAngularVelocity()) - w_before_[i]) / dt_;
+  }
   check_contacts();
   advance_waypoints();
 }
@@ -357,6 +412,67 @@ void World::apply_downwash() {
   }
 }
 
+void World::move_obstacles() {
+  // Each kinematic obstacle to where its trajectory is at the end of this tick.
+  const double t = time() + dt_;
+  for (std::size_t k = 0; k < obstacle_motion_.size(); ++k) {
+    if (!obstacle_motion_[k]) continue;
+    const ObstacleDesc& o = scene_->obstacles[k];
+    obstacle_motion_[k]->setWorldTransform(btTransform(to_bt(o.q_WO), to_bt(dronesim::obstacle_position(o, t))));
+  }
+}
+
+Eigen::Vector3d World::obstacle_position(std::size_t k) const {
+  return to_eigen(obstacle_bodies_[k]->getWorldTransform().getOrigin());
+}
+
+namespace {
+
+/// The nearest hit, skipping one drone's body (a sensor's own airframe).
+struct NearestExcept : btCollisionWorld::ClosestRayResultCallback {
+  NearestExcept(const btVector3& from, const btVector3& to, const btCollisionObject* skip)
+      : ClosestRayResultCallback(from, to), skip_(skip) {}
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    return proxy->m_clientObject != skip_ && ClosestRayResultCallback::needsCollision(proxy);
+  }
+  const btCollisionObject* skip_;
+};
+
+}  // namespace
+
+std::optional<RayHit> World::ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int ignore_drone) const {
+  const btCollisionObject* skip = ignore_drone >= 0 ? &drones_[static_cast<std::size_t>(ignore_drone)].quad->body() : nullptr;
+  const btVector3 a = to_bt(from), b = to_bt(to);
+  NearestExcept cb(a, b, skip);
+  dynamics_->rayTest(a, b, cb);
+  if (!cb.hasHit()) return std::nullopt;
+  RayHit hit;
+  hit.distance = cb.m_closestHitFraction * (to - from).norm();
+  hit.point = to_eigen(cb.m_hitPointWorld);
+  hit.normal = to_eigen(cb.m_hitNormalWorld);
+  hit.user_index = cb.m_collisionObject->getUserIndex();
+  return hit;
+}
+
+void World::obstacle_contact(DroneRuntime& d, std::size_t drone, std::size_t obstacle, const btPersistentManifold& m) {
+  const auto key = std::make_pair(static_cast<int>(drone), static_cast<int>(obstacle));
+  const auto it = last_obstacle_touch_.find(key);
+  const bool new_bump = it == last_obstacle_touch_.end() || static_cast<double>(tick_ - it->second) * dt_ > kCollisionGap;
+  last_obstacle_touch_[key] = tick_;
+  if (!new_bump) return;
+  ++d.obstacle_collisions;
+  const std::string& name = scene_->obstacles[obstacle].name;
+  if (d.first_obstacle.empty()) {
+    d.first_obstacle = name;
+    d.first_obstacle_time = time();
+  }
+  // The impact: the approach speed along the contact normal, relative to the (moving) obstacle.
+  const Eigen::Vector3d n = to_eigen(m.getContactPoint(0).m_normalWorldOnB).normalized();
+  const Eigen::Vector3d rel = v_before_[drone] - to_eigen(obstacle_bodies_[obstacle]->getLinearVelocity());
+  const double impact = std::abs(rel.dot(n));
+  if (impact > scene_->world.crash_speed) mark_crashed(d, "hit obstacle '" + name + "' at " + std::to_string(impact) + " m/s");
+}
+
 void World::check_contacts() {
   const int n = dispatcher_->getNumManifolds();
   for (int m = 0; m < n; ++m) {
@@ -378,9 +494,14 @@ void World::check_contacts() {
       last_touch_[pair] = tick_;
       continue;
     }
-    const int i = std::max(a, b);  // the drone touching the ground
+    const int i = std::max(a, b);  // the drone touching the ground or an obstacle
     if (i < 0) continue;
     DroneRuntime& d = drones_[i];
+    const int other = std::min(a, b);
+    if (is_obstacle_index(other)) {
+      obstacle_contact(d, static_cast<std::size_t>(i), obstacle_of_index(other), *man);
+      continue;
+    }
     const double impact = -v_before_[i].z();
     if (impact > scene_->world.crash_speed) {
       mark_crashed(d, "hit the ground at " + std::to_string(impact) + " m/s");

@@ -26,7 +26,10 @@
 #include "controllers/controller.hpp"
 #include "drones/quadrotor.hpp"
 #include "engine/downwash.hpp"
+#include "engine/dryden.hpp"
+#include "engine/obstacles.hpp"
 #include "engine/parallel.hpp"
+#include "engine/random.hpp"
 #include "engine/scene.hpp"
 
 namespace dronesim {
@@ -53,6 +56,22 @@ struct DroneRuntime {
   double target_changed_at = 0.0;                                ///< time of the last setpoint change, s
   Eigen::Vector3d position_at_change = Eigen::Vector3d::Zero();  ///< position then, m
   std::optional<TrajectoryDesc> trajectory;                      ///< when set, the setpoint follows it every tick
+  Eigen::Vector3d air_W = Eigen::Vector3d::Zero();               ///< the air's velocity at the drone (wind and gusts), m/s
+  DrydenGust dryden;                                             ///< its own turbulence (Dryden: per drone, by its height and airspeed)
+  SplitMix64 wind_rng;                                           ///< drives its Dryden gusts (its own stream: threads do not matter)
+  int obstacle_collisions = 0;                                   ///< bumps into obstacles (contact after >= 0.2 s apart)
+  std::string first_obstacle;                                    ///< the first obstacle it hit ("" none)
+  double first_obstacle_time = -1.0;                             ///< s
+  Eigen::Vector3d accel_W = Eigen::Vector3d::Zero();             ///< linear acceleration over the last tick, m/s^2
+  Eigen::Vector3d angular_accel_W = Eigen::Vector3d::Zero();     ///< angular acceleration over the last tick, rad/s^2
+};
+
+/// What a ray met (World::ray_cast).
+struct RayHit {
+  double distance = 0.0;                              ///< m from the ray's origin
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< world, m
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< the surface's, world
+  int user_index = kGroundIndex;                      ///< a drone (>= 0), the ground (-1), an obstacle (obstacle_of_index)
 };
 
 class World {
@@ -77,6 +96,11 @@ class World {
   /// How many of the scene's scripted events (scene().events, in order) have fired so far.
   std::size_t events_fired() const { return next_event_; }
   btDiscreteDynamicsWorld& bullet() { return *dynamics_; }
+  /// The nearest thing (the ground, an obstacle, a drone other than `ignore_drone`) on the segment
+  /// from `from` to `to`, world frame; nothing: nullopt. Thread-safe (Bullet's query is const).
+  std::optional<RayHit> ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int ignore_drone = -1) const;
+  /// Where obstacle k is now (its centre, and its attitude).
+  Eigen::Vector3d obstacle_position(std::size_t k) const;
 
   // Commands. They take effect from the next step(); the Session calls them at tick boundaries.
 
@@ -117,6 +141,9 @@ class World {
   void update_wind();
   void check_contacts();
   void apply_downwash();
+  void move_obstacles();
+  void start_dryden(DroneRuntime& d, std::size_t i);
+  void obstacle_contact(DroneRuntime& d, std::size_t drone, std::size_t obstacle, const btPersistentManifold& m);
   void mark_crashed(DroneRuntime& d, const std::string& why);
   /// Steps 2-3 for one drone; returns false when its state diverged (to be removed).
   bool advance(std::size_t i);
@@ -148,6 +175,11 @@ class World {
 
   std::vector<DroneRuntime> drones_;
   std::map<std::pair<int, int>, long> last_touch_;  ///< drone pair -> last tick they were in contact
+  std::map<std::pair<int, int>, long> last_obstacle_touch_;  ///< (drone, obstacle) -> last tick in contact
+  std::vector<ObstacleShape> obstacle_shapes_;
+  std::vector<std::unique_ptr<btDefaultMotionState>> obstacle_motion_;  ///< kinematic ones only (else null)
+  std::vector<std::unique_ptr<btRigidBody>> obstacle_bodies_;
+  std::vector<Eigen::Vector3d> w_before_;  ///< angular velocities before the step, for the IMU
   std::vector<Eigen::Vector3d> v_before_;           ///< velocities before the step, for impact speeds
   std::vector<char> diverged_;                      ///< per drone, set by advance()
   std::unique_ptr<ParallelFor> pool_;               ///< worker threads, for large swarms only

@@ -253,8 +253,20 @@ std::string Interaction::click(const InputEvent& e) {
   const auto last_point = [&](std::size_t i) { return e.shift ? plan_[i].back() : plan_[i].front(); };
   const Eigen::Vector3d base = last_point(sel.front());
   std::optional<Eigen::Vector3d> p = intersect_horizontal(ray, ground_picking_ ? 0.0 : base.z());
+  // An obstacle under the cursor (met before the ground) takes the click: the target goes onto
+  // its surface, lifted clear of it by the drone's size (a target on top of a box is one click).
+  std::string obstacle;
+  const std::optional<Eigen::Vector3d> ground = intersect_horizontal(ray, 0.0);
+  const double reach = ground ? (*ground - ray.origin).norm() : 1e4;
+  if (const std::optional<RayHit> hit = w.ray_cast(ray.origin, ray.origin + reach * ray.dir);
+      hit && is_obstacle_index(hit->user_index)) {
+    const double lift = w.drone(sel.front()).quad->model().collision_half_extents.maxCoeff() + 0.1;
+    const Eigen::Vector3d n = hit->normal.dot(ray.dir) < 0.0 ? hit->normal : Eigen::Vector3d(-hit->normal);
+    p = hit->point + lift * n;
+    obstacle = w.scene().obstacles[obstacle_of_index(hit->user_index)].name;
+  }
   if (!p) return "the click does not meet the " + std::string(ground_picking_ ? "ground" : "target plane");
-  if (ground_picking_) p->z() = base.z();
+  if (ground_picking_ && obstacle.empty()) p->z() = base.z();
   const Eigen::Vector3d offset = *p - base;
   std::string ended;  // the drones whose trajectory this click ends
   for (std::size_t i : sel) {
@@ -270,6 +282,7 @@ std::string Interaction::click(const InputEvent& e) {
     }
   }
   if (!ended.empty()) set_note("the click ended the trajectory of " + ended + ": it holds the clicked target");
+  else if (!obstacle.empty()) set_note("target on obstacle '" + obstacle + "'");
   return {};
 }
 

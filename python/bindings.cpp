@@ -175,6 +175,74 @@ class Simulation {
     return out;
   }
 
+  /// The latest reading of every ray-cast sensor and IMU: {drone: {sensor: {...}}}, numpy arrays.
+  /// range: {"t", "range", "hit"}; lidar: {"t", "points" (n, 3) float32 in the sensor frame,
+  /// "ranges" (channels, points_per_channel) float32, max_range on a miss}; imu: {"t",
+  /// "accel" (3,), "gyro" (3,), "imu" (6,) float64}. Before a sensor's first sample, t is -1.
+  py::dict sensors() const {
+    py::dict out;
+    const dronesim::World& world = session_->world();
+    for (std::size_t i = 0; i < world.size(); ++i) out[py::str(world.drone(i).desc->name)] = py::dict();
+    if (!session_->sensors()) return out;
+    for (const dronesim::SensorReading& r : session_->sensors()->readings()) {
+      py::dict d;
+      d["t"] = r.t;
+      d["type"] = dronesim::to_string(r.desc->type);
+      switch (r.desc->type) {
+        case dronesim::SensorDesc::Type::range:
+          d["range"] = r.range;
+          d["hit"] = r.hit;
+          break;
+        case dronesim::SensorDesc::Type::lidar: {
+          py::array_t<float> pts({static_cast<py::ssize_t>(r.points.size() / 3), py::ssize_t{3}});
+          std::copy(r.points.begin(), r.points.end(), pts.mutable_data());
+          py::array_t<float> ranges({static_cast<py::ssize_t>(r.desc->channels), static_cast<py::ssize_t>(r.desc->points_per_channel)});
+          if (r.ranges.empty()) std::fill(ranges.mutable_data(), ranges.mutable_data() + ranges.size(), static_cast<float>(r.desc->max_range));
+          else std::copy(r.ranges.begin(), r.ranges.end(), ranges.mutable_data());
+          d["points"] = pts;
+          d["ranges"] = ranges;
+          break;
+        }
+        case dronesim::SensorDesc::Type::imu: {
+          py::array_t<double> accel(3), gyro(3), imu(6);
+          for (int k = 0; k < 3; ++k) {
+            accel.mutable_at(k) = imu.mutable_at(k) = r.accel[k];
+            gyro.mutable_at(k) = imu.mutable_at(3 + k) = r.gyro[k];
+          }
+          d["accel"] = accel;
+          d["gyro"] = gyro;
+          d["imu"] = imu;
+          break;
+        }
+        case dronesim::SensorDesc::Type::camera: break;
+      }
+      out[py::str(world.drone(r.drone).desc->name)][py::str(r.desc->name)] = d;
+    }
+    return out;
+  }
+
+  /// The scene's obstacles as they are now: [{name, shape, position, size|radius|height|file, id}].
+  py::list obstacles() const {
+    py::list out;
+    const dronesim::World& world = session_->world();
+    for (std::size_t k = 0; k < scene_->obstacles.size(); ++k) {
+      const dronesim::ObstacleDesc& o = scene_->obstacles[k];
+      py::dict d;
+      d["name"] = o.name;
+      const char* shapes[] = {"box", "cylinder", "sphere", "mesh"};
+      d["shape"] = shapes[static_cast<int>(o.shape)];
+      const Eigen::Vector3d p = world.obstacle_position(k);
+      d["position"] = py::make_tuple(p.x(), p.y(), p.z());
+      if (o.shape == dronesim::ObstacleDesc::Shape::box) d["size"] = py::make_tuple(o.size.x(), o.size.y(), o.size.z());
+      if (o.shape == dronesim::ObstacleDesc::Shape::cylinder || o.shape == dronesim::ObstacleDesc::Shape::sphere) d["radius"] = o.radius;
+      if (o.shape == dronesim::ObstacleDesc::Shape::cylinder) d["height"] = o.height;
+      if (o.mesh) d["file"] = o.mesh->file;
+      d["id"] = scene_->obstacle_id(k);
+      out.append(d);
+    }
+    return out;
+  }
+
   /// Drone i, which must have an external controller taking `kind` commands (ValueError otherwise).
   const dronesim::DroneRuntime& require_external(std::size_t i, dronesim::ctrl::ExternalInput kind, const std::string& what) const {
     const dronesim::DroneRuntime& d = session_->world().drone(i);
@@ -476,6 +544,8 @@ PYBIND11_MODULE(_core, m) {
       .def("push", &Simulation::push, py::arg("drone"), py::arg("force"), py::arg("duration"))
       .def("model", &Simulation::model, py::arg("drone") = 0)
       .def("summary_json", &Simulation::summary_json)
+      .def("sensors", &Simulation::sensors)
+      .def("obstacles", &Simulation::obstacles)
       .def("close", &Simulation::close)
       .def("render", &Simulation::render, py::arg("width"), py::arg("height"), py::arg("camera") = py::none())
       .def_property_readonly("messages", &Simulation::messages);

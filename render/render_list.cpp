@@ -60,6 +60,11 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
       hi = hi.cwiseMax(p.cast<float>());
     }
   }
+  for (const ObstacleSnapshot& o : snap.obstacles) {
+    const Vec3 p = o.p_W.cast<float>(), r = Vec3::Constant(static_cast<float>(o.bounding_radius));
+    lo = lo.cwiseMin(p - r);
+    hi = hi.cwiseMax(p + r);
+  }
   lo.z() = std::min(lo.z(), 0.0f);
   const Vec3 centre = 0.5f * (lo + hi);
   const float radius = 0.5f * (hi - lo).norm() + 1.0f;
@@ -128,20 +133,38 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     }
   }
 
+  for (const ObstacleSnapshot& o : snap.obstacles) {
+    const Mat4 m = transform(o.q_WO.toRotationMatrix().cast<float>(), o.p_W.cast<float>(), o.scale.cast<float>());
+    const Instance it = instance(m, o.color.cast<float>(), 0.0f);
+    switch (o.shape) {
+      case ObstacleSnapshot::Shape::box: groups[kObstacleBox].push_back(it); break;
+      case ObstacleSnapshot::Shape::cylinder: groups[kObstacleCylinder].push_back(it); break;
+      case ObstacleSnapshot::Shape::sphere: groups[kObstacleSphere].push_back(it); break;
+      case ObstacleSnapshot::Shape::mesh: out.meshes.push_back({o.mesh, it}); break;
+    }
+  }
+
   out.ground = snap.ground;
   out.shadows = look.shadows;
-  if (snap.ground && look.shadows && n > 0) {
+  if (snap.ground && look.shadows && (n > 0 || !snap.obstacles.empty())) {
     // The drones' shadow footprint on z = 0: each drone's bounding sphere carried down the light
     // direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach (two
     // shadow-map texels) plus a margin. Outside it the shadow map holds only the cleared depth,
     // so the lookup would return 1 exactly: the cheap variant draws the same pixels.
-    if (look.shadows && n > 0) {
+    {
       const float reach = 3.0f * 2.0f * radius / static_cast<float>(options.shadow_size) + 0.05f;
       Eigen::Vector2f lo2 = Eigen::Vector2f::Constant(1e9f), hi2 = Eigen::Vector2f::Constant(-1e9f);
       for (const DroneSnapshot& d : snap.drones) {
         const Vec3 p = d.p_W.cast<float>();
         const float r = static_cast<float>(1.5 * d.arm_length + d.prop_radius) / std::abs(light_dir.z()) + reach;
         const Eigen::Vector2f c = p.head<2>() + light_dir.head<2>() * (p.z() / -light_dir.z());
+        lo2 = lo2.cwiseMin(c - Eigen::Vector2f::Constant(r));
+        hi2 = hi2.cwiseMax(c + Eigen::Vector2f::Constant(r));
+      }
+      for (const ObstacleSnapshot& o : snap.obstacles) {
+        const Vec3 p = o.p_W.cast<float>();
+        const float r = static_cast<float>(o.bounding_radius) / std::abs(light_dir.z()) + reach;
+        const Eigen::Vector2f c = p.head<2>() + light_dir.head<2>() * (std::max(0.0f, p.z()) / -light_dir.z());
         lo2 = lo2.cwiseMin(c - Eigen::Vector2f::Constant(r));
         hi2 = hi2.cwiseMax(c + Eigen::Vector2f::Constant(r));
       }

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,9 +43,20 @@ enum RenderGroup {
   kPropUnshadowed,
   kMotorLoUnshadowed,
   kPropLoUnshadowed,
+  kObstacleBox,       ///< the unit cube, scaled to each box
+  kObstacleCylinder,  ///< radius 1, height 1 along z
+  kObstacleSphere,    ///< radius 1
   kRenderGroups
 };
-inline constexpr RenderGroup kShadowCasters[] = {kBody, kArm, kMotor, kProp, kBodyLo, kMotorLo, kPropLo};
+inline constexpr RenderGroup kShadowCasters[] = {kBody,    kArm,         kMotor,            kProp,          kBodyLo,
+                                                 kMotorLo, kPropLo,      kObstacleBox,      kObstacleCylinder, kObstacleSphere};
+
+struct TriangleMesh;
+/// An instance of an obstacle's own mesh (drawn and shadowed like the groups).
+struct MeshInstance {
+  std::shared_ptr<const TriangleMesh> mesh;
+  Instance instance;
+};
 
 /// A polyline or a set of segments in one colour, world coordinates.
 struct LineBatch {
@@ -67,6 +79,7 @@ struct RenderList {
   Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();   ///< the shadow map's projection * view
   float light_radius = 1.0f;                                ///< half the shadow map's side, m
   std::array<std::vector<Instance>, kRenderGroups> groups;  ///< instances per mesh group
+  std::vector<MeshInstance> meshes;                         ///< obstacles with meshes of their own
   bool ground = false;                                      ///< draw the ground plane
   bool shadows = false;                                     ///< run the shadow pass
   /// The rectangle of the ground (x0, y0, x1, y1, m) that can be in a drone's shadow; empty

@@ -4,11 +4,10 @@
 
 #include <epoxy/gl.h>
 
-#include <assimp/Importer.hpp>
+#include <map>
 
 #include "config/assets.hpp"
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
+#include "engine/mesh.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -75,27 +74,20 @@ MeshGpu upload_mesh(const std::vector<float>& data) {
   return g;
 }
 
-/// Loads every mesh of a file into one flat-shaded vertex buffer (position, normal).
-MeshGpu load_mesh(const std::string& path) {
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_GenNormals | aiProcess_JoinIdenticalVertices);
-  if (!scene || !scene->mNumMeshes) throw std::runtime_error("cannot load mesh " + path + ": " + importer.GetErrorString());
+/// A triangle mesh as flat-shaded vertices (position, normal).
+std::vector<float> flat_shaded(const TriangleMesh& mesh) {
   std::vector<float> data;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      const aiVector3D& a = mesh->mVertices[face.mIndices[0]];
-      const aiVector3D& b = mesh->mVertices[face.mIndices[1]];
-      const aiVector3D& c = mesh->mVertices[face.mIndices[2]];
-      aiVector3D n = (b - a) ^ (c - a);
-      n.Normalize();
-      for (const aiVector3D* v : {&a, &b, &c}) data.insert(data.end(), {v->x, v->y, v->z, n.x, n.y, n.z});
-    }
+  data.reserve(2 * mesh.vertices.size());
+  const std::vector<float>& v = mesh.vertices;
+  for (std::size_t i = 0; i + 8 < v.size(); i += 9) {
+    const Vec3 a(v[i], v[i + 1], v[i + 2]), b(v[i + 3], v[i + 4], v[i + 5]), c(v[i + 6], v[i + 7], v[i + 8]);
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    for (const Vec3* p : {&a, &b, &c}) data.insert(data.end(), {p->x(), p->y(), p->z(), n.x(), n.y(), n.z()});
   }
-  return upload_mesh(data);
+  return data;
 }
+
+MeshGpu load_mesh(const std::string& path) { return upload_mesh(flat_shaded(load_triangle_mesh(path))); }
 
 }  // namespace
 
@@ -104,7 +96,8 @@ struct Renderer::Gpu {
   GLuint shadow_fbo = 0, shadow_tex = 0;
   GLuint mesh_prog = 0, depth_prog = 0, sky_prog = 0, line_prog = 0;
   GLuint empty_vao = 0, line_vao = 0, line_vbo = 0, instance_vbo = 0, ground_vao = 0, ground_vbo = 0;
-  MeshGpu body, arm, motor, prop, star, body_lo, motor_lo, prop_lo;
+  MeshGpu body, arm, motor, prop, star, body_lo, motor_lo, prop_lo, box, cylinder, sphere;
+  std::map<std::shared_ptr<const TriangleMesh>, MeshGpu> own_meshes;  ///< obstacles' meshes, uploaded once
   // Uniform locations, looked up once.
   GLint mesh_view_proj = -1, mesh_light_vp = -1, mesh_light_dir = -1, mesh_eye = -1, mesh_shadows = -1, mesh_shadow_map = -1;
   /// The ground's two variants: [0] without shadows, [1] with the PCF lookup.
@@ -186,6 +179,9 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir) : 
   g.body_lo = load_mesh(mesh_dir + "/body_lo.obj");
   g.motor_lo = load_mesh(mesh_dir + "/motor_lo.obj");
   g.prop_lo = load_mesh(mesh_dir + "/propeller_lo.obj");
+  g.box = upload_mesh(flat_shaded(unit_box()));
+  g.cylinder = upload_mesh(flat_shaded(unit_cylinder()));
+  g.sphere = upload_mesh(flat_shaded(unit_sphere()));
   glBindVertexArray(0);
 }
 
@@ -218,7 +214,11 @@ void Renderer::resize(int width, int height) {
 
 Renderer::~Renderer() {
   Gpu& g = *gpu_;
-  for (MeshGpu* m : {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.body_lo, &g.motor_lo, &g.prop_lo}) {
+  for (auto& [mesh, gpu] : g.own_meshes) {
+    glDeleteBuffers(1, &gpu.vbo);
+    glDeleteVertexArrays(1, &gpu.vao);
+  }
+  for (MeshGpu* m : {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.body_lo, &g.motor_lo, &g.prop_lo, &g.box, &g.cylinder, &g.sphere}) {
     glDeleteBuffers(1, &m->vbo);
     glDeleteVertexArrays(1, &m->vao);
   }
@@ -303,15 +303,21 @@ void Renderer::draw(const RenderList& list) {
   const Mat4& light_vp = list.light_vp;
   const std::size_t n = groups[kBody].size();
 
-  const MeshGpu* meshes[kRenderGroups] = {&g.body,    &g.arm,   &g.motor, &g.prop,     &g.body_lo,  &g.motor_lo,
-                                          &g.prop_lo, &g.star,  &g.motor, &g.prop,     &g.motor_lo, &g.prop_lo};
-  // One buffer for every instance, group after group.
+  const MeshGpu* meshes[kRenderGroups] = {&g.body,    &g.arm,  &g.motor, &g.prop,     &g.body_lo,  &g.motor_lo, &g.prop_lo,
+                                          &g.star,    &g.motor, &g.prop, &g.motor_lo, &g.prop_lo, &g.box,      &g.cylinder,
+                                          &g.sphere};
+  // One buffer for every instance, group after group, then the obstacles' own meshes.
   std::size_t offsets[kRenderGroups];
   std::vector<Instance> all;
-  all.reserve(5 * n + 16);
+  all.reserve(5 * n + 16 + list.meshes.size());
   for (int k = 0; k < kRenderGroups; ++k) {
     offsets[k] = all.size();
     all.insert(all.end(), groups[k].begin(), groups[k].end());
+  }
+  const std::size_t own_offset = all.size();
+  for (const MeshInstance& m : list.meshes) {
+    all.push_back(m.instance);
+    if (!g.own_meshes.count(m.mesh)) g.own_meshes.emplace(m.mesh, upload_mesh(flat_shaded(*m.mesh)));
   }
   glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(Instance)), all.data(), GL_STREAM_DRAW);
@@ -319,6 +325,13 @@ void Renderer::draw(const RenderList& list) {
     if (groups[k].empty()) return;
     bind_instances(*meshes[k], g.instance_vbo, offsets[k]);
     glDrawArraysInstanced(GL_TRIANGLES, 0, meshes[k]->count, static_cast<GLsizei>(groups[k].size()));
+  };
+  const auto draw_own_meshes = [&] {
+    for (std::size_t k = 0; k < list.meshes.size(); ++k) {
+      const MeshGpu& mesh = g.own_meshes.at(list.meshes[k].mesh);
+      bind_instances(mesh, g.instance_vbo, own_offset + k);
+      glDrawArraysInstanced(GL_TRIANGLES, 0, mesh.count, 1);
+    }
   };
 
   glEnable(GL_DEPTH_TEST);
@@ -336,6 +349,7 @@ void Renderer::draw(const RenderList& list) {
     glUseProgram(g.depth_prog);
     glUniformMatrix4fv(g.depth_light_vp, 1, GL_FALSE, light_vp.data());
     for (int k : kShadowCasters) draw_group(k);
+    draw_own_meshes();
   }
 
   // Main pass.
@@ -380,8 +394,10 @@ void Renderer::draw(const RenderList& list) {
   glUniform3fv(g.mesh_eye, 1, eye.data());
   glUniform1i(g.mesh_shadows, list.shadows ? 1 : 0);
   glUniform1i(g.mesh_shadow_map, 0);
-  if (!strchr(skip, 'd'))
+  if (!strchr(skip, 'd')) {
     for (int k = 0; k < kRenderGroups; ++k) draw_group(k);
+    draw_own_meshes();
+  }
 
   // The sky last, behind everything: its fragments run only where the depth buffer is empty.
   glUseProgram(g.sky_prog);

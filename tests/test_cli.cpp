@@ -55,7 +55,7 @@ TEST(Cli, BadSceneIsOneLineAndExitStatusTwoAndNoOutput) {
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(r.err, scene +
                        ":3:54: drones[0].mass: unknown key (expected one of: angular_velocity, color, controller, "
-                       "ground_effect, model, name, orientation, position, rotor_speed, rpy, target, trajectory, velocity, yaw)\n");
+                       "ground_effect, model, name, orientation, position, rotor_speed, rpy, sensors, target, trajectory, velocity, yaw)\n");
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/out"));
 }
 

@@ -76,6 +76,30 @@ TEST(ScriptedClick, SendsTheSelectedDroneToThePointUnderThePixel) {
   EXPECT_GT((expected - Eigen::Vector3d(0, 0, 1.5)).norm(), 0.5);  // the test means something
 }
 
+TEST(ScriptedClick, AClickOnAnObstacleSetsTheTargetOnItsSurface) {
+  // GIVEN a box under the pixel, its top at z = 0.8 (below the drone's plane at 1.5)
+  test::TempDir dir("interaction");
+  const Scene s = load_scene(dir.write("s.yaml", std::string(kScene) +
+                                                     "obstacles: [{name: crate, shape: box, size: [1.6, 1.6, 0.8], position: [2, -1.5, 0.4]}]\n"
+                                                     "events:\n  - {t: 0.1, click: [0, 0]}\n"));
+  Flight f = start(s);
+  const Camera cam = Camera::from_scene(s.camera, take_snapshot(f.session->world()), s, 640, 480);
+  // The pixel over the box top's centre, from the camera's matrices.
+  const Eigen::Vector4d clip = cam.projection() * cam.view() * Eigen::Vector4d(2, -1.5, 0.8, 1);
+  const double px = (clip.x() / clip.w() + 1.0) * 320.0, py = (1.0 - clip.y() / clip.w()) * 240.0;
+  InputEvent click;
+  click.kind = InputEvent::Kind::click;
+  click.pixel = Eigen::Vector2d(px, py);
+  EXPECT_EQ(f.input->handle(click), "");
+  f.session->step();
+  // THEN d0's target is on the box top, lifted by its size plus 0.1 m
+  const Eigen::Vector3d t = f.session->world().drone(0).setpoint.p_W;
+  EXPECT_NEAR(t.x(), 2.0, 1e-6);
+  EXPECT_NEAR(t.y(), -1.5, 1e-6);
+  EXPECT_NEAR(t.z(), 0.8 + 0.3 + 0.1, 1e-6);  // seed_quad's largest half extent is 0.3 m
+  EXPECT_NE(f.input->note().find("crate"), std::string::npos);
+}
+
 TEST(ScriptedClick, SeveralSelectedDronesKeepTheirOffsets) {
   const Scene s = scene_with("events:\n  - {t: 0.1, select: [d0, d1]}\n  - {t: 0.2, click: [300, 260]}\n");
   Flight f = start(s);

@@ -64,6 +64,9 @@ TEST(Render, HeadlessContextIsOpenGl33) {
 TEST(Golden, SingleDroneHoveringSideView) { test::expect_matches_golden("hover_side", render_scene(golden_scene("hover_side"))); }
 TEST(Golden, TiltedDroneInFlight) { test::expect_matches_golden("tilted_flight", render_scene(golden_scene("tilted_flight"))); }
 TEST(Golden, SwarmOfNineFromAbove) { test::expect_matches_golden("swarm_top", render_scene(golden_scene("swarm_top"))); }
+TEST(Golden, ObstaclesOfEveryShapeWithTheirShadows) {
+  test::expect_matches_golden("obstacles", render_scene(golden_scene("obstacles")));
+}
 TEST(Golden, CloseUpPropellersAndTargetStar) { test::expect_matches_golden("closeup", render_scene(golden_scene("closeup"))); }
 
 TEST(Render, SameSceneSameTimeGivesByteIdenticalPng) {

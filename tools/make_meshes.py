@@ -7,6 +7,8 @@ Each part is in unit size and placed by the renderer per rotor and per model:
   motor.obj      a motor pod: cylinder radius 0.08, height 0.1, top at z = 0.06
   propeller.obj  a two-blade propeller of radius 1 in the z = 0 plane
   star.obj       a five-pointed star, radius 1, 0.15 thick, in the x-z plane (a target marker)
+  gate.obj       a racing gate (an obstacle, in metres): a square frame in the y-z plane, its
+                 1.2 m opening centred on the origin, bars 0.12 m thick and 0.1 m deep along x
   *_lo.obj       body, motor and propeller with fewer triangles, for drones a few tens of pixels
                  across (the renderer's middle level of detail; the same outline at that size)
 Run: tools/make_meshes.py  (re-run only when changing the shapes; the files are committed)
@@ -148,6 +150,17 @@ def star():
     return m
 
 
+def gate():
+    m = Mesh()
+    inner, bar, depth = 0.6, 0.12, 0.05
+    outer = inner + bar
+    mid = inner + bar / 2
+    for c, h in (((0, 0, mid), (depth, outer, bar / 2)), ((0, 0, -mid), (depth, outer, bar / 2)),
+                 ((0, mid, 0), (depth, bar / 2, inner)), ((0, -mid, 0), (depth, bar / 2, inner))):
+        m.box(c, h)
+    return m
+
+
 if __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
     body().write("body.obj", "central hub, canopy and nose (+x), arm length 1")
@@ -158,3 +171,4 @@ if __name__ == "__main__":
     body_lo().write("body_lo.obj", "the body with a 12-sided hub (middle level of detail)")
     motor_lo().write("motor_lo.obj", "an 8-sided motor pod without its shaft (middle level of detail)")
     propeller_lo().write("propeller_lo.obj", "two flat tapered blades (middle level of detail)")
+    gate().write("gate.obj", "racing gate, 1.2 m square opening in the y-z plane, metres")
