@@ -18,6 +18,7 @@
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"
 #include "engine/scene.hpp"
+#include "engine/sensors.hpp"
 #include "engine/telemetry.hpp"
 #include "engine/world.hpp"
 
@@ -204,6 +205,29 @@ void BM_Render640x480(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+/// One 16 x 360 lidar scan (5,760 rays, Bullet rayTest each) in scenes/forest.yaml (60 poles,
+/// the ground) (arg 0) or scenes/room.yaml (walls, a table: every ray hits) (arg 1), on one
+/// core; "ratio" is a scan's time over one physics step of the same world (its floor).
+void BM_LidarScan(benchmark::State& state) {
+  const Scene s = load_scene(std::string(DRONESIM_SOURCE_ROOT) + (state.range(0) ? "/scenes/room.yaml" : "/scenes/forest.yaml"));
+  World w(s, 0);
+  for (int k = 0; k < 500; ++k) w.step();  // airborne
+  SensorSystem sensors(w, 0, "");
+  // The physics step of this world, timed here for the ratio.
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < 1000; ++k) w.step();
+  const double step_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / 1000.0;
+  while (w.tick() % 1000 != 0) w.step();  // a tick where every sensor is due
+  long long rays = 0;
+  for (auto _ : state) {
+    const long long before = sensors.rays_cast();
+    sensors.sample(w);
+    rays += sensors.rays_cast() - before;
+  }
+  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+  state.counters["step_us"] = step_us;
+}
+
 /// Collects results for the Markdown table while the console reporter prints as usual.
 class TableReporter : public benchmark::ConsoleReporter {
  public:
@@ -242,6 +266,7 @@ BENCHMARK(BM_FullTelemetry)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmar
 BENCHMARK(BM_FullGymRates)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadScene1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Render640x480)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_LidarScan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 int main(int argc, char** argv) {
   bool markdown = false;

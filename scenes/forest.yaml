@@ -21,4 +21,4 @@ drones:
     sensors:
       - {type: range, name: down, direction: [0, 0, -1], max_range: 8, rate_hz: 50}
       - {type: lidar, name: scan, channels: 16, points_per_channel: 360, vertical_fov_deg: [-15, 15], max_range: 20, rate_hz: 10}
-camera: {mode: follow, follow: flyer, distance: 5, trails: true, trail_seconds: 8}
+camera: {mode: fixed, position: [-15, -14, 11], look_at: [0, 0, 0.5], fov_deg: 55, trails: true, trail_seconds: 10}
