@@ -19,6 +19,7 @@ add_library(dronesim_engine
   sensor_desc.cpp
   dryden.cpp
   sensors.cpp
+  ray_cast.cpp
 )
 target_include_directories(dronesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(dronesim_engine PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")

@@ -426,32 +426,9 @@ Eigen::Vector3d World::obstacle_position(std::size_t k) const {
   return to_eigen(obstacle_bodies_[k]->getWorldTransform().getOrigin());
 }
 
-namespace {
-
-/// The nearest hit, skipping one drone's body (a sensor's own airframe).
-struct NearestExcept : btCollisionWorld::ClosestRayResultCallback {
-  NearestExcept(const btVector3& from, const btVector3& to, const btCollisionObject* skip)
-      : ClosestRayResultCallback(from, to), skip_(skip) {}
-  bool needsCollision(btBroadphaseProxy* proxy) const override {
-    return proxy->m_clientObject != skip_ && ClosestRayResultCallback::needsCollision(proxy);
-  }
-  const btCollisionObject* skip_;
-};
-
-}  // namespace
-
 std::optional<RayHit> World::ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int ignore_drone) const {
   const btCollisionObject* skip = ignore_drone >= 0 ? &drones_[static_cast<std::size_t>(ignore_drone)].quad->body() : nullptr;
-  const btVector3 a = to_bt(from), b = to_bt(to);
-  NearestExcept cb(a, b, skip);
-  dynamics_->rayTest(a, b, cb);
-  if (!cb.hasHit()) return std::nullopt;
-  RayHit hit;
-  hit.distance = cb.m_closestHitFraction * (to - from).norm();
-  hit.point = to_eigen(cb.m_hitPointWorld);
-  hit.normal = to_eigen(cb.m_hitNormalWorld);
-  hit.user_index = cb.m_collisionObject->getUserIndex();
-  return hit;
+  return cast_ray(*dynamics_, from, to, skip);
 }
 
 void World::obstacle_contact(DroneRuntime& d, std::size_t drone, std::size_t obstacle, const btPersistentManifold& m) {

@@ -30,6 +30,7 @@
 #include "engine/obstacles.hpp"
 #include "engine/parallel.hpp"
 #include "engine/random.hpp"
+#include "engine/ray_cast.hpp"
 #include "engine/scene.hpp"
 
 namespace dronesim {
@@ -66,14 +67,6 @@ struct DroneRuntime {
   Eigen::Vector3d angular_accel_W = Eigen::Vector3d::Zero();     ///< angular acceleration over the last tick, rad/s^2
 };
 
-/// What a ray met (World::ray_cast).
-struct RayHit {
-  double distance = 0.0;                              ///< m from the ray's origin
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< world, m
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< the surface's, world
-  int user_index = kGroundIndex;                      ///< a drone (>= 0), the ground (-1), an obstacle (obstacle_of_index)
-};
-
 class World {
  public:
   /// Builds the world from a scene; `seed` drives the turbulence.
@@ -97,7 +90,7 @@ class World {
   std::size_t events_fired() const { return next_event_; }
   btDiscreteDynamicsWorld& bullet() { return *dynamics_; }
   /// The nearest thing (the ground, an obstacle, a drone other than `ignore_drone`) on the segment
-  /// from `from` to `to`, world frame; nothing: nullopt. Thread-safe (Bullet's query is const).
+  /// from `from` to `to`, world frame; nothing: nullopt (engine/ray_cast.hpp).
   std::optional<RayHit> ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int ignore_drone = -1) const;
   /// Where obstacle k is now (its centre, and its attitude).
   Eigen::Vector3d obstacle_position(std::size_t k) const;
