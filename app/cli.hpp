@@ -23,6 +23,7 @@ struct RunArgs {
   double fps = 30.0;
   int width = 640, height = 480;
   bool gui_overlay = false;
+  bool sensors = false;  ///< --sensors: save every onboard camera's images
   std::string replay;
   RunBudget budget;
 };

@@ -20,6 +20,7 @@
 #include "gui/overlay.hpp"
 #include "gui/window.hpp"
 #include "render/capture.hpp"
+#include "render/onboard.hpp"
 #include "engine/runner.hpp"
 #include "engine/ziegler_nichols.hpp"
 #include "engine/scene.hpp"
@@ -77,7 +78,13 @@ int run_command(const dronesim::cli::Invocation& inv) {
     opt.frames = capture.get();
     opt.fps = args.fps;
   }
+  // Onboard cameras share the frames' GL context when there is one.
+  std::unique_ptr<dronesim::OnboardCameras> cameras;
+  if (dronesim::OnboardCameras::needed(scene)) {
+    cameras = std::make_unique<dronesim::OnboardCameras>(scene, dronesim::OnboardCameras::Options{opt.out_dir, args.sensors}, !capture);
+  }
   opt.on_start = [&](dronesim::Session& session) {
+    if (cameras) session.add_observer(cameras.get());
     if (scene.inputs.empty() && recorded.empty() && !args.gui_overlay) return;
     interaction = std::make_unique<dronesim::Interaction>(session, render.width, render.height);
     interaction->add_script(scene.inputs);

@@ -17,8 +17,12 @@
 
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"
+#include <yaml-cpp/yaml.h>
+
 #include "engine/scene.hpp"
 #include "engine/sensors.hpp"
+#include "engine/session.hpp"
+#include "render/onboard.hpp"
 #include "engine/telemetry.hpp"
 #include "engine/world.hpp"
 
@@ -217,15 +221,56 @@ void BM_LidarScan(benchmark::State& state) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < 1000; ++k) w.step();
   const double step_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / 1000.0;
-  while (w.tick() % 1000 != 0) w.step();  // a tick where every sensor is due
   long long rays = 0;
   for (auto _ : state) {
     const long long before = sensors.rays_cast();
-    sensors.sample(w);
+    sensors.sample(w, true);
     rays += sensors.rays_cast() - before;
   }
   state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
   state.counters["step_us"] = step_us;
+}
+
+/// N crazyflies hovering 1.5 m apart, each with a 64 x 48 RGB + depth camera at 48 Hz (no
+/// shadows), one simulated second per iteration: the real-time factor with the cameras drawn
+/// (one EGL context, llvmpipe here), and camera frames per wall second.
+void BM_OnboardCamera(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::string text = "duration: 1\ndrones:\n";
+  for (int i = 0; i < n; ++i) {
+    text += "  - {name: d" + std::to_string(i) + ", model: crazyflie, position: [" + std::to_string(1.5 * (i % 10)) + ", " +
+            std::to_string(1.5 * (i / 10)) +
+            ", 1], sensors: [{type: camera, name: cam, size: [64, 48], rate_hz: 48, channels: [rgb, depth]}]}\n";
+  }
+  text += "obstacles: [{name: wall, shape: box, size: [0.2, 40, 4], position: [20, 0, 2]}]\n";
+  const Scene s = load_scene(YAML::Load(text), std::string(DRONESIM_SOURCE_ROOT) + "/scenes/bench.yaml");
+  OnboardCameras cams(s, {}, true);
+  long frames = 0;
+  for (auto _ : state) {
+    Session session(s, SessionOptions{});
+    cams.restart(session);  // frame 0 again for the new session
+    session.add_observer(&cams);
+    session.step_until(1.0);
+    frames += 49L * n;  // t = 0 and 48 a second
+  }
+  state.counters["rtf"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+
+/// The same drones without cameras: the floor for the ratio.
+void BM_OnboardCameraFloor(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::string text = "duration: 1\ndrones:\n";
+  for (int i = 0; i < n; ++i) {
+    text += "  - {name: d" + std::to_string(i) + ", model: crazyflie, position: [" + std::to_string(1.5 * (i % 10)) + ", " +
+            std::to_string(1.5 * (i / 10)) + ", 1]}\n";
+  }
+  const Scene s = load_scene(YAML::Load(text), std::string(DRONESIM_SOURCE_ROOT) + "/scenes/bench.yaml");
+  for (auto _ : state) {
+    Session session(s, SessionOptions{});
+    session.step_until(1.0);
+  }
+  state.counters["rtf"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 /// Collects results for the Markdown table while the console reporter prints as usual.
@@ -267,6 +312,8 @@ BENCHMARK(BM_FullGymRates)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark
 BENCHMARK(BM_LoadScene1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Render640x480)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LidarScan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OnboardCamera)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OnboardCameraFloor)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 int main(int argc, char** argv) {
   bool markdown = false;

@@ -47,8 +47,8 @@ class DrydenGust {
   Eigen::Vector3d value(const DrydenScales& s) const;
 
  private:
-  double u_ = 0.0;               // unit variance
-  double v1_ = 0.0, v2_ = 0.0;   // the split filter's two stages (unit first stage)
+  double u_ = 0.0;              // unit variance
+  double v1_ = 0.0, v2_ = 0.0;  // the split filter's two stages (unit first stage)
   double w1_ = 0.0, w2_ = 0.0;
 };
 

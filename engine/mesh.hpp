@@ -12,8 +12,8 @@ namespace dronesim {
 
 /// Triangles as three vertices each (x, y, z per vertex), in the mesh's own frame, m.
 struct TriangleMesh {
-  std::string file;            ///< where it came from ("" for a made one)
-  std::vector<float> vertices; ///< 9 floats per triangle
+  std::string file;             ///< where it came from ("" for a made one)
+  std::vector<float> vertices;  ///< 9 floats per triangle
   std::size_t triangles() const { return vertices.size() / 9; }
   Eigen::AlignedBox3f bounds() const;
 };

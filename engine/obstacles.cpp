@@ -8,9 +8,12 @@ namespace dronesim {
 
 double ObstacleDesc::bounding_radius() const {
   switch (shape) {
-    case Shape::box: return 0.5 * size.norm();
-    case Shape::cylinder: return std::hypot(radius, 0.5 * height);
-    case Shape::sphere: return radius;
+    case Shape::box:
+      return 0.5 * size.norm();
+    case Shape::cylinder:
+      return std::hypot(radius, 0.5 * height);
+    case Shape::sphere:
+      return radius;
     case Shape::mesh: {
       double r = 0.0;
       for (std::size_t i = 0; i + 2 < mesh->vertices.size(); i += 3) {
@@ -25,11 +28,15 @@ double ObstacleDesc::bounding_radius() const {
 ObstacleShape make_obstacle_shape(const ObstacleDesc& o) {
   ObstacleShape out;
   switch (o.shape) {
-    case ObstacleDesc::Shape::box: out.shape = std::make_unique<btBoxShape>(to_bt(0.5 * o.size)); break;
+    case ObstacleDesc::Shape::box:
+      out.shape = std::make_unique<btBoxShape>(to_bt(0.5 * o.size));
+      break;
     case ObstacleDesc::Shape::cylinder:
       out.shape = std::make_unique<btCylinderShapeZ>(btVector3(o.radius, o.radius, 0.5 * o.height));
       break;
-    case ObstacleDesc::Shape::sphere: out.shape = std::make_unique<btSphereShape>(o.radius); break;
+    case ObstacleDesc::Shape::sphere:
+      out.shape = std::make_unique<btSphereShape>(o.radius);
+      break;
     case ObstacleDesc::Shape::mesh: {
       out.triangles = std::make_unique<btTriangleMesh>();
       const std::vector<float>& v = o.mesh->vertices;
@@ -71,7 +78,7 @@ struct InsideCallback : btCollisionWorld::ContactResultCallback {
 }  // namespace
 
 std::optional<std::pair<std::size_t, std::size_t>> first_drone_inside(const std::vector<DroneDesc>& drones,
-                                                                        const std::vector<ObstacleDesc>& obstacles) {
+                                                                      const std::vector<ObstacleDesc>& obstacles) {
   if (obstacles.empty()) return std::nullopt;
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher(&config);

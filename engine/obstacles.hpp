@@ -29,7 +29,7 @@ Eigen::Vector3d obstacle_position(const ObstacleDesc& obstacle, double t);
 /// The first drone (in order) whose collision box, at its start, goes more than 5 mm into an
 /// obstacle (at time 0), with that obstacle: (drone, obstacle). Resting on one is not inside.
 std::optional<std::pair<std::size_t, std::size_t>> first_drone_inside(const std::vector<DroneDesc>& drones,
-                                                                        const std::vector<ObstacleDesc>& obstacles);
+                                                                      const std::vector<ObstacleDesc>& obstacles);
 
 /// Bullet user indices: a drone's is its index (>= 0), the ground's -1, obstacle k's -2 - k.
 inline constexpr int kGroundIndex = -1;

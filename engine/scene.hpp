@@ -26,7 +26,7 @@ namespace dronesim {
 /// MIL-F-8785C low-altitude Dryden turbulence (engine/dryden.hpp), per drone.
 struct DrydenDesc {
   bool enabled = false;
-  double w20 = 0.0;  ///< wind speed at 20 ft, m/s (light 15 kt, moderate 30 kt, severe 45 kt)
+  double w20 = 0.0;       ///< wind speed at 20 ft, m/s (light 15 kt, moderate 30 kt, severe 45 kt)
   std::string intensity;  ///< light | moderate | severe, or "" when w20 was given
 };
 
@@ -80,14 +80,14 @@ struct ObstacleDesc {
   enum class Shape { box, cylinder, sphere, mesh };
   std::string name;
   Shape shape = Shape::box;
-  Eigen::Vector3d size = Eigen::Vector3d::Ones();  ///< box: full side lengths, m
-  double radius = 0.5;                             ///< cylinder, sphere, m
-  double height = 1.0;                             ///< cylinder (along its z), m
-  std::shared_ptr<const TriangleMesh> mesh;        ///< mesh: its triangles, already scaled
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();            ///< the shape's centre (mesh: its origin), m
-  Eigen::Quaterniond q_WO = Eigen::Quaterniond::Identity();      ///< attitude
-  Eigen::Vector3d color = Eigen::Vector3d(0.6, 0.6, 0.65);       ///< RGB in [0, 1]
-  std::optional<TrajectoryDesc> trajectory;                      ///< moves its centre (kinematic); attitude kept
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();            ///< box: full side lengths, m
+  double radius = 0.5;                                       ///< cylinder, sphere, m
+  double height = 1.0;                                       ///< cylinder (along its z), m
+  std::shared_ptr<const TriangleMesh> mesh;                  ///< mesh: its triangles, already scaled
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();        ///< the shape's centre (mesh: its origin), m
+  Eigen::Quaterniond q_WO = Eigen::Quaterniond::Identity();  ///< attitude
+  Eigen::Vector3d color = Eigen::Vector3d(0.6, 0.6, 0.65);   ///< RGB in [0, 1]
+  std::optional<TrajectoryDesc> trajectory;                  ///< moves its centre (kinematic); attitude kept
   /// The radius of a sphere about `position` holding the whole shape, m.
   double bounding_radius() const;
 };

@@ -37,12 +37,13 @@ SensorDesc read_sensor(const YamlMap& s, double physics_hz, std::set<std::string
     s.fail("name", "letters, digits, '_' and '-' only (it names files and columns)");
   }
   if (!names.insert(d.name).second) s.fail("name", "duplicate sensor name '" + d.name + "' on this drone");
-  const double default_rate = d.type == SensorDesc::Type::imu ? 500.0 : d.type == SensorDesc::Type::lidar ? 10.0 : d.type == SensorDesc::Type::camera ? 30.0 : 50.0;
+  const double default_rate = d.type == SensorDesc::Type::imu      ? 500.0
+                              : d.type == SensorDesc::Type::lidar  ? 10.0
+                              : d.type == SensorDesc::Type::camera ? 30.0
+                                                                   : 50.0;
   d.rate_hz = s.positive("rate_hz", default_rate);
-  if (!ctrl::divides_rate(d.rate_hz, physics_hz)) {
-    s.fail("rate_hz", "must divide physics_hz (" + ctrl::format_number(physics_hz) + " Hz) evenly");
-  }
-  d.every = std::lround(physics_hz / d.rate_hz);
+  if (d.rate_hz > physics_hz)
+    s.fail("rate_hz", "above physics_hz (" + ctrl::format_number(physics_hz) + " Hz): a sample is taken at a tick");
   d.position = s.vec3("position", Eigen::Vector3d::Zero());
   if (d.position.norm() > 100.0) s.fail("position", "more than 100 m from the drone's centre");
   if (d.type != SensorDesc::Type::range) d.q_BS = from_rpy(s.vec3("rpy", Eigen::Vector3d::Zero()));
@@ -125,10 +126,14 @@ SensorDesc read_sensor(const YamlMap& s, double physics_hz, std::set<std::string
 
 const char* to_string(SensorDesc::Type type) {
   switch (type) {
-    case SensorDesc::Type::range: return "range";
-    case SensorDesc::Type::lidar: return "lidar";
-    case SensorDesc::Type::imu: return "imu";
-    case SensorDesc::Type::camera: return "camera";
+    case SensorDesc::Type::range:
+      return "range";
+    case SensorDesc::Type::lidar:
+      return "lidar";
+    case SensorDesc::Type::imu:
+      return "imu";
+    case SensorDesc::Type::camera:
+      return "camera";
   }
   return "?";
 }

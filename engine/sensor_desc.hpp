@@ -3,10 +3,12 @@
 // bias random walk) and onboard cameras (RGB, depth, segmentation, drawn by the renderer).
 // Every sensor is mounted in the body frame FLU (x forward, y left, z up): `position` is the
 // mount point, `rpy` turns the sensor's own frame from the body's (roll about x, pitch about y,
-// yaw about z, applied z-y-x). Each samples at its own rate_hz, an integer divisor of physics_hz,
-// on the ticks where tick % (physics_hz / rate_hz) == 0, after the tick's physics step.
+// yaw about z, applied z-y-x). Each samples at its own rate_hz (at most physics_hz): sample k is
+// taken after the physics step of tick round(k physics_hz / rate_hz), as frames are (a 30 Hz
+// camera in a 1000 Hz world: every 33 or 34 ticks, 30 a second).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -26,19 +28,18 @@ struct SensorDesc {
   Type type = Type::range;
   std::string name;
   double rate_hz = 50.0;
-  long every = 20;  ///< physics ticks per sample
   Eigen::Vector3d position = Eigen::Vector3d::Zero();        ///< body frame, m
   Eigen::Quaterniond q_BS = Eigen::Quaterniond::Identity();  ///< sensor frame in the body frame
 
   // range, lidar
   Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  ///< range: the ray, body frame (unit)
-  double max_range = 10.0;                                 ///< m; a miss reads max_range
-  double min_range = 0.0;                                  ///< m; nearer hits are ignored
-  double noise_std = 0.0;                                  ///< m, white Gaussian on each reading
-  int channels = 16;                                       ///< lidar: rings (elevations)
-  int points_per_channel = 360;                            ///< lidar: azimuths per ring
-  Eigen::Vector2d vertical_fov_deg{-15.0, 15.0};           ///< lidar: lowest and highest ring, deg
-  double horizontal_fov_deg = 360.0;                       ///< lidar: azimuth span about the sensor's x, deg
+  double max_range = 10.0;                                ///< m; a miss reads max_range
+  double min_range = 0.0;                                 ///< m; nearer hits are ignored
+  double noise_std = 0.0;                                 ///< m, white Gaussian on each reading
+  int channels = 16;                                      ///< lidar: rings (elevations)
+  int points_per_channel = 360;                           ///< lidar: azimuths per ring
+  Eigen::Vector2d vertical_fov_deg{-15.0, 15.0};          ///< lidar: lowest and highest ring, deg
+  double horizontal_fov_deg = 360.0;                      ///< lidar: azimuth span about the sensor's x, deg
 
   // imu (Kalibr / PX4 convention: densities per sqrt(Hz), random walks per sqrt(s))
   double accel_noise_density = 0.0;  ///< m/s^2/sqrt(Hz)
@@ -61,7 +62,12 @@ struct SensorDesc {
 
 const char* to_string(SensorDesc::Type type);
 
-/// A drone's (or model's) `sensors:` list at `key` of `m`, every key checked; rates must divide
+/// The tick of sample k (k = 0 at tick 0).
+inline long sample_tick(const SensorDesc& s, long k, double physics_hz) {
+  return static_cast<long>(std::llround(static_cast<double>(k) * physics_hz / s.rate_hz));
+}
+
+/// A drone's (or model's) `sensors:` list at `key` of `m`, every key checked; rates at most
 /// physics_hz. Throws InputError at the offending key.
 std::vector<SensorDesc> read_sensors(const YamlMap& m, const char* key, double physics_hz);
 

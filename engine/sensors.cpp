@@ -133,17 +133,18 @@ void SensorSystem::restart(const World& world) {
   }
 }
 
-void SensorSystem::sample(const World& world) {
+void SensorSystem::sample(const World& world, bool all) {
   const long tick = world.tick();
+  const double hz = world.scene().world.physics_hz;
   for (SensorReading& r : readings_) {
-    if (tick % r.desc->every != 0) continue;
+    if (!all && tick < sample_tick(*r.desc, r.samples, hz)) continue;
     const DroneRuntime& d = world.drone(r.drone);
     if (!d.in_world) continue;  // a diverged drone has left the world: its sensors stop
-    sample(world, r);
+    take(world, r);
   }
 }
 
-void SensorSystem::sample(const World& world, SensorReading& r) {
+void SensorSystem::take(const World& world, SensorReading& r) {
   const SensorDesc& s = *r.desc;
   const DroneRuntime& d = world.drone(r.drone);
   const ctrl::State x = d.quad->state();
@@ -225,7 +226,8 @@ void SensorSystem::sample(const World& world, SensorReading& r) {
       }
       break;
     }
-    case SensorDesc::Type::camera: break;
+    case SensorDesc::Type::camera:
+      break;
   }
 }
 

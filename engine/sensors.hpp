@@ -28,13 +28,13 @@ class World;
 struct SensorReading {
   const SensorDesc* desc = nullptr;
   std::size_t drone = 0;
-  std::string label;   ///< DRONE.SENSOR
-  double t = -1.0;     ///< s; -1 before the first sample
-  long samples = 0;    ///< taken so far
-  double range = 0.0;  ///< range: m
-  bool hit = false;    ///< range: something within max_range
-  std::vector<float> points;  ///< lidar: x, y, z per hit, sensor frame, m
-  std::vector<float> ranges;  ///< lidar: one per ray (channel-major, azimuth inner), max_range on a miss
+  std::string label;                                ///< DRONE.SENSOR
+  double t = -1.0;                                  ///< s; -1 before the first sample
+  long samples = 0;                                 ///< taken so far
+  double range = 0.0;                               ///< range: m
+  bool hit = false;                                 ///< range: something within max_range
+  std::vector<float> points;                        ///< lidar: x, y, z per hit, sensor frame, m
+  std::vector<float> ranges;                        ///< lidar: one per ray (channel-major, azimuth inner), max_range on a miss
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();  ///< imu: specific force, sensor frame, m/s^2
   Eigen::Vector3d gyro = Eigen::Vector3d::Zero();   ///< imu: rad/s, sensor frame
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero(), gyro_bias = Eigen::Vector3d::Zero();  ///< imu: the biases now
@@ -54,8 +54,8 @@ class SensorSystem {
   SensorSystem& operator=(const SensorSystem&) = delete;
 
   bool empty() const { return readings_.empty(); }
-  /// Samples the sensors due at the world's current tick.
-  void sample(const World& world);
+  /// Samples the sensors due at the world's current tick (all: every one, due or not).
+  void sample(const World& world, bool all = false);
   /// Back to the start (a reset): readings, noise streams and files begin again.
   void restart(const World& world);
   void commit();
@@ -66,7 +66,7 @@ class SensorSystem {
 
  private:
   void start_streams();
-  void sample(const World& world, SensorReading& r);
+  void take(const World& world, SensorReading& r);
   void write_pcd(const SensorReading& r);
 
   std::uint64_t seed_;

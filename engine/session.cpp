@@ -65,6 +65,11 @@ void Session::add_frame_sink(FrameSink* sink, double fps) {
   frames();  // frame 0 shows the start
 }
 
+void Session::add_observer(TickObserver* observer) {
+  observers_.push_back(observer);
+  observer->after_tick(*this);
+}
+
 bool Session::input_pending() const {
   for (const TickListener* l : listeners_) {
     if (l->has_pending_input()) return true;
@@ -105,6 +110,10 @@ void Session::apply(const Command& command) {
             sensors_->restart(w);
             sensors_->sample(w);
           }
+          for (TickObserver* o : observers_) {
+            o->restart(*this);
+            o->after_tick(*this);
+          }
           if (telemetry_) {
             telemetry_->restart();
             // Said, not silent: the files held the run so far, and it is gone.
@@ -127,6 +136,7 @@ bool Session::step() {
   world_->step();
   ++ticks_;
   if (sensors_) sensors_->sample(*world_);
+  for (TickObserver* o : observers_) o->after_tick(*this);
   if (world_->tick() % log_every_ == 0) log();
   frames();
   return true;
@@ -208,6 +218,7 @@ RunSummary Session::finish(bool interrupted) {
     try {
       telemetry_->commit();
       if (sensors_) sensors_->commit();
+      for (TickObserver* o : observers_) o->commit();
     } catch (...) {
       std::remove(summary_tmp.c_str());
       throw;

@@ -84,6 +84,18 @@ class TickListener {
   virtual bool has_pending_input() const { return false; }
 };
 
+/// Sees the world after every physics tick (and at the start, and after a reset): the onboard
+/// cameras (render/onboard.hpp), which live outside the engine because they need GL.
+class TickObserver {
+ public:
+  virtual ~TickObserver() = default;
+  virtual void after_tick(const Session& session) = 0;
+  /// A reset: the run starts again (files too).
+  virtual void restart(const Session& session) = 0;
+  /// The run ends complete: files into place. Throws std::runtime_error on I/O failure.
+  virtual void commit() = 0;
+};
+
 struct SessionOptions {
   std::optional<std::uint64_t> seed;  ///< overrides the scene's
   std::string out_dir;                ///< where telemetry.csv and summary.json go ("" = none)
@@ -102,7 +114,7 @@ struct DroneSummary {
   double crash_time_s = -1.0;
   int collisions = 0;
   int obstacle_collisions = 0;
-  std::string first_obstacle;        ///< "" when it hit none
+  std::string first_obstacle;  ///< "" when it hit none
   double first_obstacle_time_s = -1.0;
   double state_cost = 0.0;    ///< LQR only: integral of x^T Q x
   double control_cost = 0.0;  ///< LQR only: integral of u^T R u
@@ -151,6 +163,8 @@ class Session {
   long step_until(double t);
 
   void add_listener(TickListener* listener) { listeners_.push_back(listener); }
+  /// It sees the world now (the start) and after every tick from here on.
+  void add_observer(TickObserver* observer);
   /// Ticks per telemetry sample (physics_hz / log_hz).
   long log_every() const { return log_every_; }
   /// Frame k is taken at the tick nearest k / fps of session time (counted across resets).
@@ -196,6 +210,7 @@ class Session {
   std::vector<bool> log_active_;
   std::vector<Command> pending_;
   std::vector<TickListener*> listeners_;
+  std::vector<TickObserver*> observers_;
   struct Sink {
     FrameSink* sink;
     double fps;

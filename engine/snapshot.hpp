@@ -30,6 +30,7 @@ struct DroneSnapshot {
   double weight = 1.0;                                                                ///< m g, N (the push arrow's scale)
   bool crashed = false;
   bool selected = false;  ///< set by the GUI
+  int id = 0;             ///< segmentation id (Scene::drone_id)
 };
 
 struct TriangleMesh;
@@ -38,13 +39,13 @@ struct TriangleMesh;
 struct ObstacleSnapshot {
   enum class Shape { box, cylinder, sphere, mesh };
   Shape shape = Shape::box;
-  std::shared_ptr<const TriangleMesh> mesh;             ///< mesh: its triangles (already scaled)
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();         ///< centre, m
+  std::shared_ptr<const TriangleMesh> mesh;       ///< mesh: its triangles (already scaled)
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< centre, m
   Eigen::Quaterniond q_WO = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();       ///< of the unit shape (box: its sides; cylinder: r, r, h; sphere: r, r, r)
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< of the unit shape (box: its sides; cylinder: r, r, h; sphere: r, r, r)
   Eigen::Vector3d color = Eigen::Vector3d::Ones();
-  double bounding_radius = 0.0;                          ///< m, about p_W
-  int id = 0;                                            ///< segmentation id
+  double bounding_radius = 0.0;  ///< m, about p_W
+  int id = 0;                    ///< segmentation id
 };
 
 struct Snapshot {

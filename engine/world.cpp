@@ -422,9 +422,7 @@ void World::move_obstacles() {
   }
 }
 
-Eigen::Vector3d World::obstacle_position(std::size_t k) const {
-  return to_eigen(obstacle_bodies_[k]->getWorldTransform().getOrigin());
-}
+Eigen::Vector3d World::obstacle_position(std::size_t k) const { return to_eigen(obstacle_bodies_[k]->getWorldTransform().getOrigin()); }
 
 std::optional<RayHit> World::ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int ignore_drone) const {
   const btCollisionObject* skip = ignore_drone >= 0 ? &drones_[static_cast<std::size_t>(ignore_drone)].quad->body() : nullptr;

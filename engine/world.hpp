@@ -167,17 +167,17 @@ class World {
   std::map<const QuadrotorModel*, const Airframe*> airframe_of_;  ///< model -> its airframe
 
   std::vector<DroneRuntime> drones_;
-  std::map<std::pair<int, int>, long> last_touch_;  ///< drone pair -> last tick they were in contact
+  std::map<std::pair<int, int>, long> last_touch_;           ///< drone pair -> last tick they were in contact
   std::map<std::pair<int, int>, long> last_obstacle_touch_;  ///< (drone, obstacle) -> last tick in contact
   std::vector<ObstacleShape> obstacle_shapes_;
   std::vector<std::unique_ptr<btDefaultMotionState>> obstacle_motion_;  ///< kinematic ones only (else null)
   std::vector<std::unique_ptr<btRigidBody>> obstacle_bodies_;
   std::vector<Eigen::Vector3d> w_before_;  ///< angular velocities before the step, for the IMU
-  std::vector<Eigen::Vector3d> v_before_;           ///< velocities before the step, for impact speeds
-  std::vector<char> diverged_;                      ///< per drone, set by advance()
-  std::unique_ptr<ParallelFor> pool_;               ///< worker threads, for large swarms only
-  std::unique_ptr<Downwash> downwash_;              ///< wakes between drones (world option)
-  std::vector<WakeSource> wakes_;                   ///< per drone, rebuilt each step
+  std::vector<Eigen::Vector3d> v_before_;  ///< velocities before the step, for impact speeds
+  std::vector<char> diverged_;             ///< per drone, set by advance()
+  std::unique_ptr<ParallelFor> pool_;      ///< worker threads, for large swarms only
+  std::unique_ptr<Downwash> downwash_;     ///< wakes between drones (world option)
+  std::vector<WakeSource> wakes_;          ///< per drone, rebuilt each step
   std::vector<Eigen::Vector3d> downwash_forces_;
 };
 

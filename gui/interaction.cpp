@@ -258,8 +258,7 @@ std::string Interaction::click(const InputEvent& e) {
   std::string obstacle;
   const std::optional<Eigen::Vector3d> ground = intersect_horizontal(ray, 0.0);
   const double reach = ground ? (*ground - ray.origin).norm() : 1e4;
-  if (const std::optional<RayHit> hit = w.ray_cast(ray.origin, ray.origin + reach * ray.dir);
-      hit && is_obstacle_index(hit->user_index)) {
+  if (const std::optional<RayHit> hit = w.ray_cast(ray.origin, ray.origin + reach * ray.dir); hit && is_obstacle_index(hit->user_index)) {
     const double lift = w.drone(sel.front()).quad->model().collision_half_extents.maxCoeff() + 0.1;
     const Eigen::Vector3d n = hit->normal.dot(ray.dir) < 0.0 ? hit->normal : Eigen::Vector3d(-hit->normal);
     p = hit->point + lift * n;

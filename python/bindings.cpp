@@ -19,6 +19,7 @@
 #include "engine/tunable.hpp"
 #include "render/gl_context.hpp"
 #include "render/renderer.hpp"
+#include "render/onboard.hpp"
 
 namespace py = pybind11;
 using dronesim::InputError;
@@ -92,6 +93,12 @@ class Simulation {
     so.seed = seed;
     so.out_dir = out_dir;
     session_ = std::make_unique<dronesim::Session>(*scene_, so);
+    if (dronesim::OnboardCameras::needed(*scene_)) {
+      // One context for the onboard cameras and render(), made here and kept current.
+      gl_ = std::make_unique<dronesim::HeadlessGl>();
+      cameras_ = std::make_unique<dronesim::OnboardCameras>(*scene_, dronesim::OnboardCameras::Options{out_dir, false}, false);
+      session_->add_observer(cameras_.get());
+    }
   }
 
   std::size_t size() const { return scene_->drones.size(); }
@@ -172,6 +179,9 @@ class Simulation {
     out["rotor_speeds"] = rotors;
     out["target"] = target;
     out["crashed"] = crashed;
+    py::array_t<int> hits(n);
+    for (std::size_t i = 0; i < world.size(); ++i) hits.mutable_at(static_cast<py::ssize_t>(i)) = world.drone(i).obstacle_collisions;
+    out["obstacle_collisions"] = hits;
     return out;
   }
 
@@ -183,8 +193,8 @@ class Simulation {
     py::dict out;
     const dronesim::World& world = session_->world();
     for (std::size_t i = 0; i < world.size(); ++i) out[py::str(world.drone(i).desc->name)] = py::dict();
-    if (!session_->sensors()) return out;
-    for (const dronesim::SensorReading& r : session_->sensors()->readings()) {
+    const std::vector<dronesim::SensorReading> none;
+    for (const dronesim::SensorReading& r : session_->sensors() ? session_->sensors()->readings() : none) {
       py::dict d;
       d["t"] = r.t;
       d["type"] = dronesim::to_string(r.desc->type);
@@ -197,7 +207,8 @@ class Simulation {
           py::array_t<float> pts({static_cast<py::ssize_t>(r.points.size() / 3), py::ssize_t{3}});
           std::copy(r.points.begin(), r.points.end(), pts.mutable_data());
           py::array_t<float> ranges({static_cast<py::ssize_t>(r.desc->channels), static_cast<py::ssize_t>(r.desc->points_per_channel)});
-          if (r.ranges.empty()) std::fill(ranges.mutable_data(), ranges.mutable_data() + ranges.size(), static_cast<float>(r.desc->max_range));
+          if (r.ranges.empty())
+            std::fill(ranges.mutable_data(), ranges.mutable_data() + ranges.size(), static_cast<float>(r.desc->max_range));
           else std::copy(r.ranges.begin(), r.ranges.end(), ranges.mutable_data());
           d["points"] = pts;
           d["ranges"] = ranges;
@@ -214,11 +225,42 @@ class Simulation {
           d["imu"] = imu;
           break;
         }
-        case dronesim::SensorDesc::Type::camera: break;
+        case dronesim::SensorDesc::Type::camera:
+          break;
       }
       out[py::str(world.drone(r.drone).desc->name)][py::str(r.desc->name)] = d;
     }
+    if (cameras_) {
+      for (const dronesim::CameraImage& img : cameras_->images())
+        out[py::str(world.drone(img.drone).desc->name)][py::str(img.desc->name)] = images(img);
+    }
     return out;
+  }
+
+  /// A camera's images as numpy arrays: rgb (h, w, 3) uint8, depth (h, w) float32 (m, inf beyond
+  /// far), segmentation (h, w) int32; each only when it was drawn.
+  static py::dict images(const dronesim::CameraImage& img) {
+    py::dict d;
+    d["t"] = img.t;
+    d["type"] = "camera";
+    const auto h = static_cast<py::ssize_t>(img.desc ? img.desc->height : img.rgb.height);
+    const auto w = static_cast<py::ssize_t>(img.desc ? img.desc->width : img.rgb.width);
+    if (!img.rgb.rgb.empty()) {
+      py::array_t<std::uint8_t> rgb({h, w, py::ssize_t{3}});
+      std::copy(img.rgb.rgb.begin(), img.rgb.rgb.end(), rgb.mutable_data());
+      d["rgb"] = rgb;
+    }
+    if (!img.depth.empty()) {
+      py::array_t<float> depth({h, w});
+      std::copy(img.depth.begin(), img.depth.end(), depth.mutable_data());
+      d["depth"] = depth;
+    }
+    if (!img.segmentation.empty()) {
+      py::array_t<std::int32_t> seg({h, w});
+      std::copy(img.segmentation.begin(), img.segmentation.end(), seg.mutable_data());
+      d["segmentation"] = seg;
+    }
+    return d;
   }
 
   /// The scene's obstacles as they are now: [{name, shape, position, size|radius|height|file, id}].
@@ -421,9 +463,13 @@ class Simulation {
     return final_summary_;
   }
 
-  py::array_t<std::uint8_t> render(int width, int height, const py::object& camera) {
+  /// The scene's view (or `camera`'s), as rgb (h, w, 3) uint8; with depth or segmentation, a dict
+  /// {"rgb", "depth", "segmentation"} as Simulation.sensors() gives a camera's.
+  py::object render(int width, int height, const py::object& camera, bool depth, bool segmentation) {
     if (width < 16 || height < 16 || width > 8192 || height > 8192) value_error("render: size must be within 16 to 8192 pixels a side");
     dronesim::CameraDesc look = scene_->camera;
+    std::optional<Eigen::Vector3d> up;
+    double near = dronesim::Camera::kNear, far = dronesim::Camera::kFar;
     if (!camera.is_none()) {
       const py::dict c = camera.cast<py::dict>();
       for (const auto& [key, value] : c) {
@@ -433,6 +479,9 @@ class Simulation {
           look.mode = "fixed";
         } else if (k == "look_at") {
           look.look_at = vec3(value, "render: camera look_at");
+        } else if (k == "up") {
+          up = vec3(value, "render: camera up");
+          if (up->norm() < 1e-9) value_error("render: up must not be zero");
         } else if (k == "fov_deg") {
           look.fov_deg = value.cast<double>();
           if (!(look.fov_deg > 1.0 && look.fov_deg < 170.0)) value_error("render: fov_deg must be between 1 and 170");
@@ -442,12 +491,21 @@ class Simulation {
         } else if (k == "distance") {
           look.distance = value.cast<double>();
           if (!(look.distance > 0.0 && std::isfinite(look.distance))) value_error("render: distance must be positive");
+        } else if (k == "shadows" || k == "targets" || k == "trails" || k == "wind_arrow") {
+          (k == "shadows"   ? look.shadows
+           : k == "targets" ? look.targets
+           : k == "trails"  ? look.trails
+                            : look.wind_arrow) = value.cast<bool>();
+        } else if (k == "near" || k == "far") {
+          (k == "near" ? near : far) = value.cast<double>();
+          if (!(near > 0.0 && far > near && std::isfinite(far))) value_error("render: need 0 < near < far");
         } else {
-          value_error("render: unknown camera key '" + k + "' (position, look_at, fov_deg, follow, distance)");
+          value_error("render: unknown camera key '" + k +
+                      "' (position, look_at, up, fov_deg, follow, distance, shadows, targets, trails, wind_arrow, near, far)");
         }
       }
     }
-    dronesim::Image image;
+    dronesim::CameraImage image;
     {
       py::gil_scoped_release nogil;
       if (!gl_) gl_ = std::make_unique<dronesim::HeadlessGl>();
@@ -458,11 +516,28 @@ class Simulation {
         renderer_.reset();
         renderer_ = std::make_unique<dronesim::Renderer>(o, dronesim::default_mesh_dir());
       }
-      image = renderer_->render(session_->world(), look);
+      if (!depth && !segmentation && !up && near == dronesim::Camera::kNear && far == dronesim::Camera::kFar) {
+        image.rgb = renderer_->render(session_->world(), look);  // with the renderer's trails
+      } else {
+        const dronesim::Snapshot snap = dronesim::take_snapshot(session_->world());
+        const dronesim::Camera base = dronesim::Camera::from_scene(look, snap, *scene_, width, height);
+        const dronesim::Camera cam(base.eye(), base.target(), up.value_or(Eigen::Vector3d::UnitZ()), base.fov_deg(), width, height, near,
+                                   far);
+        dronesim::RenderListOptions o;
+        o.height = height;
+        o.shadow_size = renderer_->options().shadow_size;
+        dronesim::render_views(*renderer_, snap, cam, look, o, dronesim::ViewChannels{true, depth, segmentation}, image);
+      }
     }
-    py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width), py::ssize_t{3}});
-    std::copy(image.rgb.begin(), image.rgb.end(), out.mutable_data());
-    return out;
+    if (!depth && !segmentation) {
+      py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width), py::ssize_t{3}});
+      std::copy(image.rgb.rgb.begin(), image.rgb.rgb.end(), out.mutable_data());
+      return out;
+    }
+    py::dict d = images(image);
+    d.attr("pop")("t");
+    d.attr("pop")("type");
+    return d;
   }
 
   std::vector<std::string> messages() const { return session_->messages(); }
@@ -476,6 +551,7 @@ class Simulation {
   std::unique_ptr<dronesim::Scene> scene_;  // before the session, which points into it
   std::unique_ptr<dronesim::Session> session_;
   std::unique_ptr<dronesim::HeadlessGl> gl_;
+  std::unique_ptr<dronesim::OnboardCameras> cameras_;  // after gl_, whose context it draws with
   std::unique_ptr<dronesim::Renderer> renderer_;
   bool closed_ = false;
   std::string final_summary_;
@@ -547,7 +623,8 @@ PYBIND11_MODULE(_core, m) {
       .def("sensors", &Simulation::sensors)
       .def("obstacles", &Simulation::obstacles)
       .def("close", &Simulation::close)
-      .def("render", &Simulation::render, py::arg("width"), py::arg("height"), py::arg("camera") = py::none())
+      .def("render", &Simulation::render, py::arg("width"), py::arg("height"), py::arg("camera") = py::none(), py::arg("depth") = false,
+           py::arg("segmentation") = false)
       .def_property_readonly("messages", &Simulation::messages);
 
   // Steps M independent simulations n ticks each in one call, the GIL released throughout.

@@ -13,6 +13,7 @@ add_library(dronesim_render
   image.cpp
   renderer.cpp
   capture.cpp
+  onboard.cpp
 )
 target_compile_definitions(dronesim_render PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")
 target_link_libraries(dronesim_render PUBLIC dronesim_render_list PNG::PNG PkgConfig::EPOXY)

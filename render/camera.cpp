@@ -7,6 +7,10 @@ namespace dronesim {
 Camera::Camera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double fov_deg, int width, int height)
     : eye_(eye), target_(target), fov_deg_(fov_deg), width_(width), height_(height) {}
 
+Camera::Camera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up, double fov_deg, int width, int height,
+               double near, double far)
+    : eye_(eye), target_(target), fov_deg_(fov_deg), width_(width), height_(height), up_(up), near_(near), far_(far) {}
+
 Camera Camera::from_scene(const CameraDesc& cam, const Snapshot& snap, const Scene& scene, int width, int height) {
   Eigen::Vector3d eye = cam.position, target = cam.look_at;
   if (cam.mode == "follow" && !snap.drones.empty()) {
@@ -40,7 +44,7 @@ Eigen::Matrix4d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& targe
   return m;
 }
 
-Eigen::Matrix4d Camera::view() const { return look_at(eye_, target_, Eigen::Vector3d::UnitZ()); }
+Eigen::Matrix4d Camera::view() const { return look_at(eye_, target_, up_); }
 
 Eigen::Matrix4d Camera::projection() const {
   const double t = 1.0 / std::tan(fov_deg_ * M_PI / 360.0);
@@ -48,8 +52,8 @@ Eigen::Matrix4d Camera::projection() const {
   Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
   m(0, 0) = t / aspect;
   m(1, 1) = t;
-  m(2, 2) = (kFar + kNear) / (kNear - kFar);
-  m(2, 3) = 2 * kFar * kNear / (kNear - kFar);
+  m(2, 2) = (far_ + near_) / (near_ - far_);
+  m(2, 3) = 2 * far_ * near_ / (near_ - far_);
   m(3, 2) = -1;
   return m;
 }

@@ -24,6 +24,9 @@ class Camera {
 
   Camera() = default;
   Camera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, double fov_deg, int width, int height);
+  /// An onboard camera: its own up direction (it rolls with the drone) and clip planes.
+  Camera(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up, double fov_deg, int width, int height,
+         double near, double far);
 
   /// The scene's camera (fixed, follow or orbit) at the snapshot's time, for a width x height image.
   static Camera from_scene(const CameraDesc& desc, const Snapshot& snapshot, const Scene& scene, int width, int height);
@@ -40,6 +43,9 @@ class Camera {
   double fov_deg() const { return fov_deg_; }
   int width() const { return width_; }
   int height() const { return height_; }
+  const Eigen::Vector3d& up() const { return up_; }
+  double near() const { return near_; }
+  double far() const { return far_; }
 
  private:
   Eigen::Vector3d eye_ = Eigen::Vector3d(-4, -4, 3);
@@ -47,6 +53,8 @@ class Camera {
   double fov_deg_ = 60.0;
   int width_ = 640;
   int height_ = 480;
+  Eigen::Vector3d up_ = Eigen::Vector3d::UnitZ();
+  double near_ = kNear, far_ = kFar;
 };
 
 /// A right-handed view matrix looking from eye at target; `up` must not be parallel to the view

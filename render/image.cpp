@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 
@@ -16,7 +17,11 @@ struct FileCloser {
 
 }  // namespace
 
-void write_png(const std::string& path, const Image& image) {
+namespace {
+
+/// Writes rows of `width` samples (bit_depth, colour type) to path + ".tmp", then renames it.
+void write_png_rows(const std::string& path, int width, int height, int bit_depth, int colour_type,
+                    const std::function<const std::uint8_t*(int)>& row) {
   const std::string tmp = path + ".tmp";
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(tmp.c_str(), "wb"));
   if (!f) throw std::runtime_error("cannot write " + tmp);
@@ -28,15 +33,64 @@ void write_png(const std::string& path, const Image& image) {
     throw std::runtime_error("cannot encode " + path);
   }
   png_init_io(png, f.get());
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), bit_depth, colour_type, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  for (int y = 0; y < image.height; ++y) png_write_row(png, const_cast<png_bytep>(image.at(0, y)));
+  for (int y = 0; y < height; ++y) png_write_row(png, const_cast<png_bytep>(row(y)));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   if (std::fflush(f.get()) != 0) throw std::runtime_error("cannot write " + tmp);
   f.reset();
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace
+
+void write_png(const std::string& path, const Image& image) {
+  write_png_rows(path, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, [&](int y) { return image.at(0, y); });
+}
+
+void write_png16(const std::string& path, int width, int height, const std::vector<std::uint16_t>& values) {
+  // PNG stores 16-bit samples big-endian.
+  std::vector<std::uint8_t> row(2 * static_cast<std::size_t>(width));
+  write_png_rows(path, width, height, 16, PNG_COLOR_TYPE_GRAY, [&](int y) {
+    for (int x = 0; x < width; ++x) {
+      const std::uint16_t v = values[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
+      row[2 * static_cast<std::size_t>(x)] = static_cast<std::uint8_t>(v >> 8);
+      row[2 * static_cast<std::size_t>(x) + 1] = static_cast<std::uint8_t>(v & 0xff);
+    }
+    return row.data();
+  });
+}
+
+std::vector<std::uint16_t> read_png16(const std::string& path, int& width, int& height) {
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
+  if (!f) throw std::runtime_error("cannot read " + path);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw std::runtime_error("cannot decode " + path);
+  }
+  png_init_io(png, f.get());
+  png_read_info(png, info);
+  width = static_cast<int>(png_get_image_width(png, info));
+  height = static_cast<int>(png_get_image_height(png, info));
+  if (png_get_bit_depth(png, info) != 16 || png_get_color_type(png, info) != PNG_COLOR_TYPE_GRAY) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw std::runtime_error(path + " is not a 16-bit greyscale PNG");
+  }
+  std::vector<std::uint8_t> row(2 * static_cast<std::size_t>(width));
+  std::vector<std::uint16_t> out;
+  out.reserve(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    png_read_row(png, row.data(), nullptr);
+    for (int x = 0; x < width; ++x) {
+      out.push_back(static_cast<std::uint16_t>((row[2 * static_cast<std::size_t>(x)] << 8) | row[2 * static_cast<std::size_t>(x) + 1]));
+    }
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  return out;
 }
 
 Image read_png(const std::string& path) {

@@ -25,6 +25,10 @@ struct Image {
 
 /// Writes a PNG (to path + ".tmp", then renamed). Throws std::runtime_error.
 void write_png(const std::string& path, const Image& image);
+/// A 16-bit greyscale PNG (depth in mm, segmentation ids), `values` top row first.
+void write_png16(const std::string& path, int width, int height, const std::vector<std::uint16_t>& values);
+/// Reads one back (tests).
+std::vector<std::uint16_t> read_png16(const std::string& path, int& width, int& height);
 
 /// An image from GL's glReadPixels RGBA rows (bottom row first): flipped, alpha dropped.
 Image from_gl_rgba(const std::uint8_t* rgba, int width, int height);

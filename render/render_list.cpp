@@ -47,6 +47,11 @@ LineBatch arrow(const Vec3& a, const Vec3& b, float head, const Vec3& colour) {
 
 }  // namespace
 
+Eigen::Vector3f id_colour(int id) {
+  return Eigen::Vector3f(static_cast<float>(id & 0xff), static_cast<float>((id >> 8) & 0xff), static_cast<float>((id >> 16) & 0xff)) /
+         255.0f;
+}
+
 RenderList build_render_list(const Snapshot& snap, const Camera& camera, const CameraDesc& look, const RenderListOptions& options) {
   RenderList out;
   const Vec3 eye = out.eye = camera.eye().cast<float>();
@@ -82,7 +87,24 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
   const std::size_t n = snap.drones.size();
   groups[kBody].reserve(n);
   for (int k : {kArm, kMotor, kProp}) groups[k].reserve(4 * n);
+  const bool seg = options.segmentation;
+  // Without shadows a drone outside the view's frustum leaves no trace in it: left out (many
+  // small onboard views of a swarm each see a few of its drones). With shadows it may still cast
+  // one into the view, so every drone is drawn.
+  const Eigen::Matrix4d view = camera.view();
+  const double ty = std::tan(camera.fov_deg() * M_PI / 360.0), tx = ty * camera.width() / camera.height();
+  const auto outside = [&](const DroneSnapshot& d) {
+    if (look.shadows) return false;
+    const Eigen::Vector3d c = (view * d.p_W.homogeneous()).head<3>();
+    const double z = -c.z(), r = 1.5 * d.arm_length + d.prop_radius;
+    return z < -r || std::abs(c.x()) > z * tx + r * std::sqrt(1.0 + tx * tx) || std::abs(c.y()) > z * ty + r * std::sqrt(1.0 + ty * ty);
+  };
   for (const DroneSnapshot& d : snap.drones) {
+    if (static_cast<int>(&d - snap.drones.data()) == options.skip_drone || outside(d)) continue;
+    // In a segmentation view every part is its drone's id, unlit.
+    const auto part = [&](const Mat4& m, const Vec3& c, float emissive) {
+      return seg ? instance(m, id_colour(d.id), 1.0f) : instance(m, c, emissive);
+    };
     const Eigen::Matrix3f R = d.q_WB.toRotationMatrix().cast<float>();
     const Vec3 p = d.p_W.cast<float>();
     const float L = static_cast<float>(d.arm_length);
@@ -93,9 +115,9 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     const double depth = std::max(Camera::kNear, (d.p_W - camera.eye()).dot(forward));
     const double arm_px = d.arm_length * focal_px / depth;
     const bool detailed = arm_px >= kDetailPixels, mid = arm_px < kMidDetailPixels;
-    groups[mid ? kBodyLo : kBody].push_back(instance(transform(R, p, Vec3::Constant(L)), color, 0.0f));
+    groups[mid ? kBodyLo : kBody].push_back(part(transform(R, p, Vec3::Constant(L)), color, 0.0f));
     // Markers go by the view's own pixels (options.height may be a scaled-down render target's).
-    if (arm_px * camera.height() / options.height < kMarkerPixels) out.markers.push_back({p, color, d.name});
+    if (options.overlays && arm_px * camera.height() / options.height < kMarkerPixels) out.markers.push_back({p, color, d.name});
     // The same in the shadow map: a propeller spanning less than the PCF kernel (3 texels) leaves
     // no shape in the shadow, so its motors and propellers are left out of the shadow pass.
     const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
@@ -106,17 +128,17 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
       const float yaw = std::atan2(rp.y(), rp.x());
       const float len = rp.head<2>().norm();
       const Eigen::Matrix3f Rz = Eigen::AngleAxisf(yaw, Vec3::UnitZ()).toRotationMatrix();
-      groups[kArm].push_back(instance(transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f));
+      groups[kArm].push_back(part(transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f));
       if (!detailed) continue;
       const Vec3 pod = p + R * rp;
-      groups[motor_group].push_back(instance(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f));
+      groups[motor_group].push_back(part(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f));
       const float angle = static_cast<float>(std::fmod(d.rotor_angles[r], 2.0 * M_PI));
       const Eigen::Matrix3f Rp = R * Eigen::AngleAxisf(angle, Vec3::UnitZ()).toRotationMatrix();
       const float pr = static_cast<float>(d.prop_radius);
       const Vec3 prop_colour = d.spins[r] > 0 ? Vec3(0.08f, 0.08f, 0.1f) : Vec3(0.85f, 0.85f, 0.88f);
-      groups[prop_group].push_back(instance(transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f));
+      groups[prop_group].push_back(part(transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f));
     }
-    if (look.targets) {
+    if (look.targets && !seg) {
       // The star stands upright and turns to face the camera; waypoints get smaller ones.
       const float size = std::max(0.06f, 0.45f * L);
       const auto star = [&](const Eigen::Vector3d& at, float scale, const Vec3& c) {
@@ -135,17 +157,38 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
 
   for (const ObstacleSnapshot& o : snap.obstacles) {
     const Mat4 m = transform(o.q_WO.toRotationMatrix().cast<float>(), o.p_W.cast<float>(), o.scale.cast<float>());
-    const Instance it = instance(m, o.color.cast<float>(), 0.0f);
+    const Instance it = seg ? instance(m, id_colour(o.id), 1.0f) : instance(m, o.color.cast<float>(), 0.0f);
     switch (o.shape) {
-      case ObstacleSnapshot::Shape::box: groups[kObstacleBox].push_back(it); break;
-      case ObstacleSnapshot::Shape::cylinder: groups[kObstacleCylinder].push_back(it); break;
-      case ObstacleSnapshot::Shape::sphere: groups[kObstacleSphere].push_back(it); break;
-      case ObstacleSnapshot::Shape::mesh: out.meshes.push_back({o.mesh, it}); break;
+      case ObstacleSnapshot::Shape::box:
+        groups[kObstacleBox].push_back(it);
+        break;
+      case ObstacleSnapshot::Shape::cylinder:
+        groups[kObstacleCylinder].push_back(it);
+        break;
+      case ObstacleSnapshot::Shape::sphere:
+        groups[kObstacleSphere].push_back(it);
+        break;
+      case ObstacleSnapshot::Shape::mesh:
+        out.meshes.push_back({o.mesh, it});
+        break;
     }
   }
 
   out.ground = snap.ground;
   out.shadows = look.shadows;
+  if (seg) {
+    // The ground as a flat slab of id 1 (its top at z = 0), no sky, no shadows, no lines.
+    if (snap.ground) {
+      groups[kObstacleBox].push_back(
+          instance(transform(Eigen::Matrix3f::Identity(), Vec3(0, 0, -0.5f), Vec3(2.0f * kGroundHalf, 2.0f * kGroundHalf, 1.0f)),
+                   id_colour(1), 1.0f));
+    }
+    out.ground = false;
+    out.shadows = false;
+    out.sky = false;
+    out.clear_colour = Vec3::Zero();
+    return out;
+  }
   if (snap.ground && look.shadows && (n > 0 || !snap.obstacles.empty())) {
     // The drones' shadow footprint on z = 0: each drone's bounding sphere carried down the light
     // direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach (two
@@ -201,6 +244,7 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
       if (!drops.points.empty()) out.lines.push_back(std::move(drops));
     }
   }
+  if (!options.overlays) return out;
   // A crashed drone gets a red cross over it, so a crash in a swarm is seen, not only listed.
   LineBatch crosses{false, Vec3(0.9f, 0.1f, 0.1f), {}};
   for (const DroneSnapshot& d : snap.drones) {

@@ -81,6 +81,8 @@ struct RenderList {
   std::array<std::vector<Instance>, kRenderGroups> groups;  ///< instances per mesh group
   std::vector<MeshInstance> meshes;                         ///< obstacles with meshes of their own
   bool ground = false;                                      ///< draw the ground plane
+  bool sky = true;                                          ///< draw the sky (else the clear colour stays)
+  Eigen::Vector3f clear_colour{0.8f, 0.86f, 0.92f};
   bool shadows = false;                                     ///< run the shadow pass
   /// The rectangle of the ground (x0, y0, x1, y1, m) that can be in a drone's shadow; empty
   /// (x1 < x0) without shadows. Outside it the shadow lookup would return 1 exactly.
@@ -95,7 +97,15 @@ struct RenderList {
 struct RenderListOptions {
   int height = 480;        ///< the view's height, pixels (for the on-screen size of a drone)
   int shadow_size = 2048;  ///< shadow map, texels a side
+  int skip_drone = -1;     ///< a drone left out (an onboard camera's own), or -1
+  bool overlays = true;    ///< crash crosses, push arrows, labels and markers (not in onboard views)
+  /// Segmentation: every part in its id's colour (id_colour), unlit; the ground as id 1, the
+  /// sky (the clear colour) 0; no lines, no shadows.
+  bool segmentation = false;
 };
+
+/// The colour a segmentation id is drawn in: r + 256 g + 65536 b = id (8 bits a channel).
+Eigen::Vector3f id_colour(int id);
 
 /// The ground plane's half width, m (a square about the origin at z = 0).
 inline constexpr float kGroundHalf = 200.0f;

@@ -303,9 +303,8 @@ void Renderer::draw(const RenderList& list) {
   const Mat4& light_vp = list.light_vp;
   const std::size_t n = groups[kBody].size();
 
-  const MeshGpu* meshes[kRenderGroups] = {&g.body,    &g.arm,  &g.motor, &g.prop,     &g.body_lo,  &g.motor_lo, &g.prop_lo,
-                                          &g.star,    &g.motor, &g.prop, &g.motor_lo, &g.prop_lo, &g.box,      &g.cylinder,
-                                          &g.sphere};
+  const MeshGpu* meshes[kRenderGroups] = {&g.body,  &g.arm,  &g.motor,    &g.prop,    &g.body_lo, &g.motor_lo, &g.prop_lo, &g.star,
+                                          &g.motor, &g.prop, &g.motor_lo, &g.prop_lo, &g.box,     &g.cylinder, &g.sphere};
   // One buffer for every instance, group after group, then the obstacles' own meshes.
   std::size_t offsets[kRenderGroups];
   std::vector<Instance> all;
@@ -355,7 +354,7 @@ void Renderer::draw(const RenderList& list) {
   // Main pass.
   glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
   glViewport(0, 0, options_.width, options_.height);
-  glClearColor(0.8f, 0.86f, 0.92f, 1.0f);
+  glClearColor(list.clear_colour.x(), list.clear_colour.y(), list.clear_colour.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
   glActiveTexture(GL_TEXTURE0);
@@ -400,15 +399,17 @@ void Renderer::draw(const RenderList& list) {
   }
 
   // The sky last, behind everything: its fragments run only where the depth buffer is empty.
-  glUseProgram(g.sky_prog);
-  const Mat4 inv = view_proj.inverse();
-  glUniformMatrix4fv(g.sky_inv_view_proj, 1, GL_FALSE, inv.data());
-  glDepthFunc(GL_LEQUAL);
-  glDepthMask(GL_FALSE);
-  glBindVertexArray(g.empty_vao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glDepthMask(GL_TRUE);
-  glDepthFunc(GL_LESS);
+  if (list.sky) {
+    glUseProgram(g.sky_prog);
+    const Mat4 inv = view_proj.inverse();
+    glUniformMatrix4fv(g.sky_inv_view_proj, 1, GL_FALSE, inv.data());
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(g.empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+  }
 
   // Trails, waypoint paths and the wind arrow.
   glUseProgram(g.line_prog);
@@ -429,6 +430,16 @@ Image Renderer::read_back() const {
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, options_.width, options_.height, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
   return from_gl_rgba(raw.data(), options_.width, options_.height);
+}
+
+std::vector<float> Renderer::read_depth() const {
+  glBindFramebuffer(GL_FRAMEBUFFER, gpu_->fbo);
+  const auto w = static_cast<std::size_t>(options_.width), h = static_cast<std::size_t>(options_.height);
+  std::vector<float> raw(w * h), out(w * h);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, options_.width, options_.height, GL_DEPTH_COMPONENT, GL_FLOAT, raw.data());
+  for (std::size_t y = 0; y < h; ++y) std::copy_n(raw.data() + (h - 1 - y) * w, w, out.data() + y * w);
+  return out;
 }
 
 void Renderer::bind_framebuffer() const {

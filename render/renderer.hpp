@@ -42,6 +42,8 @@ class Renderer {
   void draw(const RenderList& list);
   /// The framebuffer's pixels, top row first.
   Image read_back() const;
+  /// The depth buffer's values in [0, 1] (1: nothing drawn), top row first.
+  std::vector<float> read_depth() const;
   /// Binds the framebuffer and sets the viewport to it (for drawing an overlay).
   void bind_framebuffer() const;
   /// Copies the framebuffer to the window's default framebuffer (width x height pixels),

@@ -38,6 +38,8 @@ dronesim_test(test_interaction SOURCES test_interaction.cpp LIBS dronesim_intera
 # Rendering through EGL (llvmpipe on CI). The goldens are compared, never skipped.
 dronesim_test(test_render SOURCES test_render.cpp LIBS dronesim_render)
 target_compile_definitions(test_render PRIVATE DRONESIM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
+dronesim_test(test_onboard SOURCES test_onboard.cpp LIBS dronesim_render)
+target_compile_definitions(test_onboard PRIVATE DRONESIM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
 # The GUI: panel golden (headless), the window under xvfb-run, record in the window -> replay.
 dronesim_test(test_gui SOURCES test_gui.cpp LIBS dronesim_gui)
 target_compile_definitions(test_gui PRIVATE DRONESIM_TEST_OUTPUT="${PROJECT_BINARY_DIR}/test-output")
@@ -46,7 +48,8 @@ add_dependencies(test_gui dronesim)
 add_custom_target(update-goldens
   COMMAND ${CMAKE_COMMAND} -E env DRONESIM_UPDATE_GOLDENS=1 $<TARGET_FILE:test_render> --gtest_filter=Golden.*
   COMMAND ${CMAKE_COMMAND} -E env DRONESIM_UPDATE_GOLDENS=1 $<TARGET_FILE:test_gui> --gtest_filter=Golden.*
-  DEPENDS test_render test_gui
+  COMMAND ${CMAKE_COMMAND} -E env DRONESIM_UPDATE_GOLDENS=1 $<TARGET_FILE:test_onboard> --gtest_filter=Golden.*
+  DEPENDS test_render test_gui test_onboard
   COMMENT "Re-rendering tests/golden/*.png")
 
 # Soak, shortened: 100 drones for 60 s of simulated time, twice; steady memory and identical
@@ -92,4 +95,5 @@ dronesim_pytest(test_sweep.py Sweep)
 # The Python module (built when python3-dev and pybind11-dev are there; CI requires it).
 if(TARGET dronesim_python)
   dronesim_pytest(test_python.py Python PYTHONPATH=${PROJECT_BINARY_DIR}/python)
+  dronesim_pytest(test_sensors.py PythonSensors PYTHONPATH=${PROJECT_BINARY_DIR}/python)
 endif()

@@ -81,7 +81,8 @@ obstacles: [{name: wall, shape: box, size: [0.2, 6, 3], position: [2, 0, 1.5]}]
   EXPECT_EQ(refusal(R"(
 drones: [{name: d, model: crazyflie, position: [0, 0, 1.02]}]
 obstacles: [{name: table, shape: box, size: [1, 1, 1], position: [0, 0, 0.5]}]
-)"), "");
+)"),
+            "");
 }
 
 TEST(Obstacles, CountLaysThemOutStandingOnTheirSlots) {
@@ -109,9 +110,11 @@ TEST(Obstacles, BadKeysAreOneClearLine) {
             std::string::npos);
   EXPECT_NE(refusal(base + "{name: w, shape: sphere, radius: 1, position: [3, 0, 1], sizee: 2}").find("obstacles[0].sizee"),
             std::string::npos);
-  EXPECT_NE(refusal(base + "{name: w, shape: sphere, radius: 1, position: [3, 0, 1]}\n  - {name: w, shape: sphere, radius: 1, position: [6, 0, 1]}")
-                .find("duplicate obstacle name 'w'"),
-            std::string::npos);
+  EXPECT_NE(
+      refusal(base +
+              "{name: w, shape: sphere, radius: 1, position: [3, 0, 1]}\n  - {name: w, shape: sphere, radius: 1, position: [6, 0, 1]}")
+          .find("duplicate obstacle name 'w'"),
+      std::string::npos);
 }
 
 TEST(Obstacles, AMovingOneFollowsItsTrajectory) {
@@ -261,7 +264,8 @@ drones:
     model: crazyflie
     position: [0, 0, 0.0145]
     controller: {type: external, input: rotors}
-    sensors: [)" + imu + "]\n");
+    sensors: [)" + imu +
+                    "]\n");
 }
 
 std::vector<Eigen::Matrix<double, 6, 1>> imu_samples(const Scene& scene, double seconds) {
@@ -283,8 +287,9 @@ std::vector<Eigen::Matrix<double, 6, 1>> imu_samples(const Scene& scene, double 
 }
 
 TEST(Imu, AtRestTheMeanIsGravityAndTheNoiseIsSigmaRootF) {
-  const Scene scene = resting_imu("{type: imu, name: imu, rate_hz: 500, accel_noise_density: 2.0e-3, accel_random_walk: 0, "
-                                  "gyro_noise_density: 1.7e-4, gyro_random_walk: 0, position: [0, 0, 0]}");
+  const Scene scene = resting_imu(
+      "{type: imu, name: imu, rate_hz: 500, accel_noise_density: 2.0e-3, accel_random_walk: 0, "
+      "gyro_noise_density: 1.7e-4, gyro_random_walk: 0, position: [0, 0, 0]}");
   const auto v = imu_samples(scene, 60.0);
   ASSERT_GT(v.size(), 29000u);
   Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero(), var = mean;
@@ -325,7 +330,7 @@ TEST(Imu, TheAllanDeviationShowsWhiteNoiseThenTheRandomWalk) {
   const auto slope = [&](std::size_t m1, std::size_t m2) {
     return std::log(allan(ax, dt, m2) / allan(ax, dt, m1)) / std::log(static_cast<double>(m2) / static_cast<double>(m1));
   };
-  EXPECT_NEAR(slope(1, 4), -0.5, 0.1);      // tau 2 - 8 ms: white noise
+  EXPECT_NEAR(slope(1, 4), -0.5, 0.1);        // tau 2 - 8 ms: white noise
   EXPECT_NEAR(slope(1000, 4000), 0.5, 0.15);  // tau 2 - 8 s: the bias random walk
   EXPECT_NEAR(allan(ax, dt, 1), sigma / std::sqrt(dt), 0.05 * sigma / std::sqrt(dt));
   EXPECT_NEAR(allan(ax, dt, 2500), sigma_b * std::sqrt(5.0 / 3.0), 0.3 * sigma_b * std::sqrt(5.0 / 3.0));

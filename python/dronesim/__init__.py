@@ -61,12 +61,15 @@ class Simulation(_core.Simulation):
         """Ends the run; with out_dir, commits telemetry.csv and summary.json. Returns the summary."""
         return _json.loads(super().close())
 
-    def render(self, size=(640, 480), camera=None):
+    def render(self, size=(640, 480), camera=None, depth=False, segmentation=False):
         """An (h, w, 3) uint8 image of the world (EGL, off-screen): the scene's camera, or
-        camera={"position": [x, y, z], "look_at": [x, y, z], "fov_deg": 60} or {"follow": name,
-        "distance": 3}."""
+        camera={"position": [x, y, z], "look_at": [x, y, z], "up": [x, y, z], "fov_deg": 60,
+        "near": m, "far": m} or {"follow": name, "distance": 3}, with the scene view's switches
+        ("shadows", "targets", "trails", "wind_arrow": bool). With depth or segmentation, a dict
+        {"rgb", "depth" (h, w) float32 m along the view axis (inf: nothing), "segmentation" (h, w)
+        int32 ids (0 sky, 1 ground, obstacles, drones: see obstacles() and drone_names)}."""
         w, h = size
-        return super().render(int(w), int(h), camera)
+        return super().render(int(w), int(h), camera, depth, segmentation)
 
     def __enter__(self):
         return self

@@ -27,6 +27,17 @@ Rewards (per drone, averaged over the drones):
 An episode terminates when a drone crashes (the simulator's flag: ground impact, divergence) or
 leaves the bounds (farther than `bounds` m from its start on any axis, or below 5 cm), with a
 reward of -10; it is truncated after `episode_seconds`.
+
+Sensor observations: `observations=("state", "lidar", ...)` gives a Dict observation space, each
+entry per drone (a leading axis of N for N drones) and sampled at the control rate:
+- "state": the 13 numbers above;
+- "range": (1,) m, a downward range finder (max 8 m; a miss reads 8);
+- "lidar": (8 * 90,) m, an 8-channel lidar (-15..15 deg, 90 azimuths, max 10 m; a miss reads 10);
+- "imu": (6,) specific force (m/s^2) and rates (rad/s), body frame, with BMI088-like noise;
+- "rgb": (48, 64, 3) uint8 and "depth": (48, 64) float32 m (inf beyond 20 m), a forward camera.
+ForestEnv: reach a goal 12 m away through a random forest of poles (scenes/forest.yaml's kind),
+observing the lidar by default; touching a pole ends the episode (reward -10).
+render() returns None unless render_mode is "rgb_array".
 """
 
 import numpy as np
@@ -85,13 +96,59 @@ except ImportError:  # the stand-alone path: the same shapes and bounds, no depe
 
 ACTION_TYPES = ("rotors", "ctbr", "target")
 OBS_SIZE = 13
+OBSERVATIONS = ("state", "range", "lidar", "imu", "rgb", "depth")
+LIDAR_SHAPE = (8, 90)
+CAMERA_SIZE = (64, 48)
+
+if HAVE_GYMNASIUM:
+    Dict = _spaces.Dict
+else:
+    class Dict:
+        """A dict of spaces (gymnasium.spaces.Dict, the parts used here)."""
+
+        def __init__(self, spaces, seed=None):
+            self.spaces = dict(spaces)
+
+        def seed(self, seed=None):
+            for k, sp in self.spaces.items():
+                sp.seed(None if seed is None else seed + hash(k) % 1000)
+            return [seed]
+
+        def sample(self):
+            return {k: sp.sample() for k, sp in self.spaces.items()}
+
+        def contains(self, x):
+            return isinstance(x, dict) and x.keys() == self.spaces.keys() and all(sp.contains(x[k]) for k, sp in self.spaces.items())
+
+        __contains__ = contains
+
+        def __getitem__(self, k):
+            return self.spaces[k]
+
+        def __repr__(self):
+            return "Dict(" + ", ".join(f"{k}: {sp!r}" for k, sp in self.spaces.items()) + ")"
+
+
+def _sensor_yaml(kind, hz):
+    """The scene's sensor entry behind an observation (its name is the observation's)."""
+    return {
+        "range": "{type: range, name: range, direction: [0, 0, -1], max_range: 8, rate_hz: %g}" % hz,
+        "lidar": "{type: lidar, name: lidar, channels: %d, points_per_channel: %d, vertical_fov_deg: [-15, 15], max_range: 10, "
+                 "rate_hz: %g}" % (LIDAR_SHAPE + (hz,)),
+        "imu": "{type: imu, name: imu, rate_hz: %g, accel_noise_density: 2.0e-3, accel_random_walk: 3.0e-3, "
+               "gyro_noise_density: 1.7e-4, gyro_random_walk: 2.0e-5}" % hz,
+    }[kind]
 
 
 class _DroneEnv(_Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, n_drones=1, action_type="rotors", model="crazyflie", physics_hz=500, control_hz=50,
-                 episode_seconds=5.0, bounds=2.0, altitude=1.0, render_mode=None, render_size=(320, 240)):
+                 episode_seconds=5.0, bounds=2.0, altitude=1.0, render_mode=None, render_size=(320, 240), observations=("state",)):
+        observations = tuple(observations)
+        if not observations or any(o not in OBSERVATIONS for o in observations) or len(set(observations)) != len(observations):
+            raise ValueError(f"observations: expected distinct names from {OBSERVATIONS}, got {observations!r}")
+        self.observations = observations
         if action_type not in ACTION_TYPES:
             raise ValueError(f"action_type: expected one of {ACTION_TYPES}, got {action_type!r}")
         if not isinstance(n_drones, int) or not 1 <= n_drones <= 1000:
@@ -109,7 +166,20 @@ class _DroneEnv(_Env):
         a_dim = 3 if action_type == "target" else 4
         shape = lambda k: (k,) if n_drones == 1 else (n_drones, k)  # noqa: E731
         self.action_space = Box(-1.0, 1.0, shape(a_dim), np.float32)
-        self.observation_space = Box(-np.inf, np.inf, shape(OBS_SIZE), np.float32)
+        if observations == ("state",):
+            self.observation_space = Box(-np.inf, np.inf, shape(OBS_SIZE), np.float32)
+        else:
+            lead = () if n_drones == 1 else (n_drones,)
+            w, h = CAMERA_SIZE
+            spaces = {
+                "state": Box(-np.inf, np.inf, lead + (OBS_SIZE,), np.float32),
+                "range": Box(0.0, 8.0, lead + (1,), np.float32),
+                "lidar": Box(0.0, 10.0, lead + (LIDAR_SHAPE[0] * LIDAR_SHAPE[1],), np.float32),
+                "imu": Box(-np.inf, np.inf, lead + (6,), np.float32),
+                "rgb": Box(0, 255, lead + (h, w, 3), np.uint8),
+                "depth": Box(0.0, np.inf, lead + (h, w), np.float32),
+            }
+            self.observation_space = Dict({k: spaces[k] for k in observations})
         self.start = np.array([[1.0 * i, 0.0, self.altitude] for i in range(n_drones)])
         self.goal = self.start.copy()
 
@@ -126,10 +196,39 @@ class _DroneEnv(_Env):
         lines = [f"name: {type(self).__name__.lower()}", f"duration: {self.episode_seconds}",
                  f"world: {{physics_hz: {self.physics_hz}, gravity: 9.81, ground: true, log_hz: {self.control_hz}}}",
                  "drones:"]
+        sensors = [_sensor_yaml(k, self.control_hz) for k in self.observations if k in ("range", "lidar", "imu")]
+        if "rgb" in self.observations or "depth" in self.observations:
+            channels = ", ".join(k for k in ("rgb", "depth") if k in self.observations)
+            sensors.append("{type: camera, name: camera, size: [%d, %d], fov_deg: 75, rate_hz: %g, position: [0.05, 0, 0], "
+                           "channels: [%s], near: 0.05, far: 20}" % (CAMERA_SIZE + (self.control_hz, channels)))
+        extra = f", sensors: [{', '.join(sensors)}]" if sensors else ""
         for i, p in enumerate(starts):
             lines.append(f"  - {{name: d{i}, model: {self.model_name}, position: [{p[0]!r}, {p[1]!r}, {p[2]!r}], "
-                         f"controller: {self._controller()}}}")
-        return "\n".join(lines) + "\n"
+                         f"controller: {self._controller()}{extra}}}")
+        return "\n".join(lines) + "\n" + self._world_text()
+
+    def _world_text(self):
+        return ""
+
+    def _observation(self, obs):
+        """The observation as the space has it: the state array, or a dict with the sensors."""
+        if self.observations == ("state",):
+            return obs[0] if self.n == 1 else obs
+        readings = self.sim.sensors()
+        out = {}
+        for k in self.observations:
+            if k == "state":
+                v = obs
+            else:
+                per = []
+                for name in self.sim.drone_names:
+                    r = readings[name]["camera" if k in ("rgb", "depth") else k]
+                    per.append(np.array([r["range"]], np.float32) if k == "range" else
+                               r["ranges"].reshape(-1) if k == "lidar" else
+                               r["imu"].astype(np.float32) if k == "imu" else r[k])
+                v = np.stack(per)
+            out[k] = v[0] if self.n == 1 else v
+        return out
 
     def _new_goal(self):
         return self.start.copy()
@@ -148,7 +247,7 @@ class _DroneEnv(_Env):
         self.goal = self._new_goal()
         self.steps = 0
         obs, self._last_distance, _, _ = self.sim.observe(self.goal, self.start, self.bounds, 0.05)
-        return (obs[0] if self.n == 1 else obs), {"time": self.sim.time, "distance": self._last_distance}
+        return self._observation(obs), {"time": self.sim.time, "distance": self._last_distance}
 
     def _apply(self, action):
         # Checked (shape, finite), clipped and scaled as documented above, in C++.
@@ -166,16 +265,20 @@ class _DroneEnv(_Env):
         obs, d, out, crashed = self.sim.observe(self.goal, self.start, self.bounds, 0.05)
         reward = float(self._rewards(obs, d).sum()) / self.n
         self._last_distance = d
-        terminated = crashed or out
+        hit = self._hit()
+        terminated = crashed or out or hit
         if terminated:
             reward = -10.0
         time = self.sim.time
         truncated = not terminated and time >= self.episode_seconds - 1e-9
-        info = {"time": time, "distance": d, "crashed": crashed, "out_of_bounds": out}
-        return (obs[0] if self.n == 1 else obs), reward, terminated, truncated, info
+        info = {"time": time, "distance": d, "crashed": crashed, "out_of_bounds": out, "hit_obstacle": hit}
+        return self._observation(obs), reward, terminated, truncated, info
+
+    def _hit(self):
+        return False
 
     def render(self):
-        if self.sim is None:
+        if self.sim is None or self.render_mode is None:
             return None
         return self.sim.render(self.render_size)
 
@@ -204,6 +307,29 @@ class ReachEnv(_DroneEnv):
 
     def _rewards(self, obs, d):
         return 10.0 * (self._last_distance - d) + (d < 0.1)
+
+
+class ForestEnv(ReachEnv):
+    """Reach a goal 12 m ahead through a random forest of 30 poles (a new forest each reset):
+    ReachEnv's reward; touching a pole ends the episode with -10. Observes the lidar by default."""
+
+    def __init__(self, observations=("state", "lidar"), episode_seconds=20.0, **kwargs):
+        kwargs.setdefault("action_type", "target")
+        kwargs.setdefault("bounds", 14.0)
+        super().__init__(observations=observations, episode_seconds=episode_seconds, **kwargs)
+        self.start = np.array([[-6.0 + 1.0 * i, 0.0, self.altitude] for i in range(self.n)])
+
+    def _new_goal(self):
+        return self.start + np.array([12.0, 0.0, 0.0])
+
+    def _world_text(self):
+        # Poles between the start and the goal, kept 1.2 m from both; seeded by the episode's rng.
+        seed = int(self.np_random.integers(0, 2**31))
+        return ("obstacles:\n  - {name: tree, shape: cylinder, radius: 0.15, height: 4, count: 30, layout: random, "
+                "box: {min: [-4, -5, 0], max: [4, 5, 0]}, spacing: 1.2, seed: %d}\n" % seed)
+
+    def _hit(self):
+        return bool(np.any(self.sim.state()["obstacle_collisions"] > 0))
 
 
 class VectorEnv:
