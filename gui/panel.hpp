@@ -81,6 +81,9 @@ class Panel final : public TickListener {
   void target_section(std::size_t focus);
   void controller_section(std::size_t focus);
   void world_section(LoopState& loop);
+  /// The scene's obstacles, and the first selected drone's sensors with their latest readings.
+  void obstacles_section();
+  void sensors_section();
   void sample();
   void plots_window(int width, int height);
   void metrics_section(std::size_t focus, LoopState& loop);

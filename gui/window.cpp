@@ -332,7 +332,8 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     trails.record(snap, scene.camera.trail_seconds);
     mark_selection(snap, input);
     const Camera camera = input.camera(snap);
-    const RenderList list = renderer.render_list(snap, camera, scene.camera);
+    RenderList list = renderer.render_list(snap, camera, scene.camera);
+    if (session.sensors()) add_sensor_lines(list, session.world(), *session.sensors(), input.selected());
     renderer.draw(list);
     ViewMarks marks{&list, camera, std::nullopt, std::nullopt};
     if (callbacks.dragged) marks.drag_from = camera.project(snap.drones[*callbacks.dragged].p_W);

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/sensors.hpp"
+#include "engine/world.hpp"
+
 namespace dronesim {
 namespace {
 
@@ -276,6 +279,40 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     out.labels.push_back({b, Vec3(1.0f, 0.6f, 0.2f), text});
   }
   return out;
+}
+
+void add_sensor_lines(RenderList& list, const World& world, const SensorSystem& sensors, const std::vector<char>& selected) {
+  LineBatch hits{false, Vec3(0.1f, 0.85f, 0.3f), {}}, misses{false, Vec3(0.55f, 0.55f, 0.55f), {}};
+  LineBatch points{false, Vec3(0.95f, 0.2f, 0.75f), {}};
+  const auto put = [](LineBatch& b, const Eigen::Vector3d& p) {
+    b.points.insert(b.points.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+  };
+  for (const SensorReading& r : sensors.readings()) {
+    if (r.drone >= selected.size() || !selected[r.drone] || r.t < 0.0) continue;
+    const ctrl::State x = world.drone(r.drone).quad->state();
+    const Eigen::Matrix3d R_WB = x.q_WB.toRotationMatrix();
+    const Eigen::Vector3d mount = x.p_W + R_WB * r.desc->position;
+    if (r.desc->type == SensorDesc::Type::range) {
+      LineBatch& b = r.hit ? hits : misses;
+      put(b, mount);
+      put(b, mount + r.range * (R_WB * r.desc->direction));
+    } else if (r.desc->type == SensorDesc::Type::lidar) {
+      // A cross 3 cm across at each point, in the world (the scan drawn where the drone is now).
+      const Eigen::Matrix3d R_WS = R_WB * r.desc->q_BS.toRotationMatrix();
+      for (std::size_t k = 0; k + 2 < r.points.size(); k += 3) {
+        const Eigen::Vector3d p = mount + R_WS * Eigen::Vector3d(r.points[k], r.points[k + 1], r.points[k + 2]);
+        for (int a = 0; a < 3; a += 2) {
+          Eigen::Vector3d d = Eigen::Vector3d::Zero();
+          d[a] = 0.015;
+          put(points, p - d);
+          put(points, p + d);
+        }
+      }
+    }
+  }
+  for (LineBatch* b : {&hits, &misses, &points}) {
+    if (!b->points.empty()) list.lines.push_back(std::move(*b));
+  }
 }
 
 }  // namespace dronesim

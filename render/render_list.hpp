@@ -128,4 +128,10 @@ inline constexpr double kShadowDetailTexels = 3.0;
 
 RenderList build_render_list(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look, const RenderListOptions& options);
 
+class World;
+class SensorSystem;
+/// The window's view of the selected drones' sensors: each range finder's ray to what it hit
+/// (green; grey to max_range on a miss) and each lidar's last scan as small crosses at its points.
+void add_sensor_lines(RenderList& list, const World& world, const SensorSystem& sensors, const std::vector<char>& selected);
+
 }  // namespace dronesim
