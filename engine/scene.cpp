@@ -588,6 +588,7 @@ void read_obstacles(const YamlMap& top, const std::string& path, Scene& s) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     read_obstacle(YamlMap(list[i], path, "obstacles[" + std::to_string(i) + "]"), path, s, meshes, names);
   }
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) s.obstacles[k].id = s.obstacle_id(k);
 }
 
 /// `wind`: the world's wind changes (a gust, a calm), for every drone, so no drone key.
@@ -775,6 +776,14 @@ void read_camera(const YamlMap& c, Scene& s) {
 
 TrajectoryDesc parse_trajectory(const YAML::Node& node, const Eigen::Vector3d& origin, double t0, const std::string& where) {
   return read_trajectory(YamlMap(node, where, "trajectory"), origin, t0);
+}
+
+std::vector<ObstacleDesc> parse_obstacles(const YAML::Node& entry, const std::string& where, const std::string& scene_file) {
+  Scene s;
+  std::map<std::string, std::shared_ptr<const TriangleMesh>> meshes;
+  std::set<std::string> names;
+  read_obstacle(YamlMap(entry, scene_file, where), scene_file, s, meshes, names);
+  return s.obstacles;
 }
 
 Scene load_scene(const std::string& path) { return load_scene(load_yaml_file(path), path); }

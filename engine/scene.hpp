@@ -88,6 +88,7 @@ struct ObstacleDesc {
   Eigen::Quaterniond q_WO = Eigen::Quaterniond::Identity();  ///< attitude
   Eigen::Vector3d color = Eigen::Vector3d(0.6, 0.6, 0.65);   ///< RGB in [0, 1]
   std::optional<TrajectoryDesc> trajectory;                  ///< moves its centre (kinematic); attitude kept
+  int id = 0;  ///< segmentation id (Scene::obstacle_id; one added at run time: after the drones')
   /// The radius of a sphere about `position` holding the whole shape, m.
   double bounding_radius() const;
 };
@@ -171,6 +172,10 @@ Scene load_scene(const YAML::Node& root, const std::string& path);
 /// A trajectory in the scene format (scenes/README.md "Trajectories"), relative to `origin`,
 /// starting at `t0` unless it says otherwise; `where` names it in errors. Throws InputError.
 TrajectoryDesc parse_trajectory(const YAML::Node& node, const Eigen::Vector3d& origin, double t0, const std::string& where);
+
+/// One `obstacles:` entry (with `count`, several), checked as in a scene file; `where` names it
+/// in errors, `scene_file` finds its mesh. Ids are left 0. Throws InputError.
+std::vector<ObstacleDesc> parse_obstacles(const YAML::Node& entry, const std::string& where, const std::string& scene_file);
 
 /// The model file for `model`: a path (ending in .yaml or holding a '/') relative to the scene
 /// file's folder, or a name looked up as assets/drones/NAME.yaml (config/assets.hpp).

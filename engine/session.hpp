@@ -171,6 +171,8 @@ class Session {
   void add_frame_sink(FrameSink* sink, double fps);
 
   const World& world() const { return *world_; }
+  /// Between ticks only (the Python module's obstacle edits): the world itself.
+  World& mutable_world() { return *world_; }
   const Scene& scene() const { return *scene_; }
   std::uint64_t seed() const { return seed_; }
   bool paused() const { return paused_; }

@@ -31,10 +31,10 @@ Snapshot take_snapshot(const World& world) {
     o.weight = m.mass * world.scene().world.gravity;
     if (d.push_until_tick > world.tick()) o.push_W = d.push_force;
   }
-  const Scene& scene = world.scene();
-  s.obstacles.resize(scene.obstacles.size());
-  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) {
-    const ObstacleDesc& d = scene.obstacles[k];
+  const std::vector<ObstacleDesc>& obstacles = world.obstacles();
+  s.obstacles.resize(obstacles.size());
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    const ObstacleDesc& d = obstacles[k];
     ObstacleSnapshot& o = s.obstacles[k];
     o.shape = static_cast<ObstacleSnapshot::Shape>(d.shape);
     o.mesh = d.mesh;
@@ -46,7 +46,7 @@ Snapshot take_snapshot(const World& world) {
                                                          : Eigen::Vector3d::Ones();
     o.color = d.color;
     o.bounding_radius = d.bounding_radius();
-    o.id = scene.obstacle_id(k);
+    o.id = d.id;
   }
   return s;
 }

@@ -93,27 +93,9 @@ void World::build() {
     dynamics_->addRigidBody(ground_.get());
   }
 
-  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) {
-    const ObstacleDesc& o = scene.obstacles[k];
-    obstacle_shapes_.push_back(make_obstacle_shape(o));
-    const btTransform start(to_bt(o.q_WO), to_bt(dronesim::obstacle_position(o, 0.0)));
-    // A moving obstacle is kinematic: Bullet reads its pose from the motion state each step and
-    // gives it the velocity that took it there, so contacts with it push drones along.
-    std::unique_ptr<btDefaultMotionState> motion;
-    if (o.trajectory) motion = std::make_unique<btDefaultMotionState>(start);
-    btRigidBody::btRigidBodyConstructionInfo info(0.0, motion.get(), obstacle_shapes_.back().shape.get());
-    info.m_startWorldTransform = start;
-    info.m_friction = 0.5;
-    auto body = std::make_unique<btRigidBody>(info);
-    body->setUserIndex(obstacle_user_index(k));
-    if (o.trajectory) {
-      body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-      body->setActivationState(DISABLE_DEACTIVATION);
-    }
-    dynamics_->addRigidBody(body.get());
-    obstacle_motion_.push_back(std::move(motion));
-    obstacle_bodies_.push_back(std::move(body));
-  }
+  obstacles_ = scene.obstacles;
+  next_obstacle_id_ = 2 + static_cast<int>(scene.obstacles.size() + scene.drones.size());
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) add_obstacle_body(k);
 
   drones_.reserve(scene.drones.size());
   for (std::size_t i = 0; i < scene.drones.size(); ++i) {
@@ -151,6 +133,68 @@ void World::start_dryden(DroneRuntime& d, std::size_t i) {
   Eigen::Matrix<double, 5, 1> n;
   for (int k = 0; k < 5; ++k) n[k] = standard_normal(d.wind_rng);
   d.dryden.start(n);
+}
+
+void World::add_obstacle_body(std::size_t k) {
+  const ObstacleDesc& o = obstacles_[k];
+  obstacle_shapes_.push_back(make_obstacle_shape(o));
+  const btTransform start(to_bt(o.q_WO), to_bt(dronesim::obstacle_position(o, time())));
+  // A moving obstacle is kinematic: Bullet reads its pose from the motion state each step and
+  // gives it the velocity that took it there, so contacts with it push drones along.
+  std::unique_ptr<btDefaultMotionState> motion;
+  if (o.trajectory) motion = std::make_unique<btDefaultMotionState>(start);
+  btRigidBody::btRigidBodyConstructionInfo info(0.0, motion.get(), obstacle_shapes_.back().shape.get());
+  info.m_startWorldTransform = start;
+  info.m_friction = 0.5;
+  auto body = std::make_unique<btRigidBody>(info);
+  body->setUserIndex(obstacle_user_index(k));
+  if (o.trajectory) {
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    body->setActivationState(DISABLE_DEACTIVATION);
+  }
+  dynamics_->addRigidBody(body.get());
+  obstacle_motion_.push_back(std::move(motion));
+  obstacle_bodies_.push_back(std::move(body));
+}
+
+std::size_t World::add_obstacle(ObstacleDesc obstacle) {
+  obstacle.id = next_obstacle_id_++;
+  obstacles_.push_back(std::move(obstacle));
+  add_obstacle_body(obstacles_.size() - 1);
+  return obstacles_.size() - 1;
+}
+
+void World::move_obstacle(std::size_t k, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WO) {
+  ObstacleDesc& o = obstacles_[k];
+  o.position = p_W;
+  o.q_WO = q_WO.normalized();
+  if (o.trajectory) {
+    // Held where it is put from now on: a static body again.
+    o.trajectory.reset();
+    btRigidBody& b = *obstacle_bodies_[k];
+    b.setCollisionFlags(b.getCollisionFlags() & ~btCollisionObject::CF_KINEMATIC_OBJECT);
+    b.setMotionState(nullptr);
+    obstacle_motion_[k].reset();
+    b.setLinearVelocity(btVector3(0, 0, 0));
+  }
+  obstacle_bodies_[k]->setWorldTransform(btTransform(to_bt(o.q_WO), to_bt(o.position)));
+  dynamics_->updateSingleAabb(obstacle_bodies_[k].get());
+}
+
+void World::remove_obstacle(std::size_t k) {
+  dynamics_->removeRigidBody(obstacle_bodies_[k].get());
+  obstacle_bodies_.erase(obstacle_bodies_.begin() + static_cast<std::ptrdiff_t>(k));
+  obstacle_motion_.erase(obstacle_motion_.begin() + static_cast<std::ptrdiff_t>(k));
+  obstacle_shapes_.erase(obstacle_shapes_.begin() + static_cast<std::ptrdiff_t>(k));
+  obstacles_.erase(obstacles_.begin() + static_cast<std::ptrdiff_t>(k));
+  for (std::size_t j = k; j < obstacle_bodies_.size(); ++j) obstacle_bodies_[j]->setUserIndex(obstacle_user_index(j));
+  // Contacts remembered with the later obstacles move down with them.
+  std::map<std::pair<int, int>, long> touches;
+  for (const auto& [key, tick] : last_obstacle_touch_) {
+    if (key.second == static_cast<int>(k)) continue;
+    touches[{key.first, key.second > static_cast<int>(k) ? key.second - 1 : key.second}] = tick;
+  }
+  last_obstacle_touch_ = std::move(touches);
 }
 
 void World::reset() {
@@ -417,7 +461,7 @@ void World::move_obstacles() {
   const double t = time() + dt_;
   for (std::size_t k = 0; k < obstacle_motion_.size(); ++k) {
     if (!obstacle_motion_[k]) continue;
-    const ObstacleDesc& o = scene_->obstacles[k];
+    const ObstacleDesc& o = obstacles_[k];
     obstacle_motion_[k]->setWorldTransform(btTransform(to_bt(o.q_WO), to_bt(dronesim::obstacle_position(o, t))));
   }
 }
@@ -436,7 +480,7 @@ void World::obstacle_contact(DroneRuntime& d, std::size_t drone, std::size_t obs
   last_obstacle_touch_[key] = tick_;
   if (!new_bump) return;
   ++d.obstacle_collisions;
-  const std::string& name = scene_->obstacles[obstacle].name;
+  const std::string& name = obstacles_[obstacle].name;
   if (d.first_obstacle.empty()) {
     d.first_obstacle = name;
     d.first_obstacle_time = time();

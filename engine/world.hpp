@@ -92,8 +92,16 @@ class World {
   /// The nearest thing (the ground, an obstacle, a drone other than `ignore_drone`) on the segment
   /// from `from` to `to`, world frame; nothing: nullopt (engine/ray_cast.hpp).
   std::optional<RayHit> ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int ignore_drone = -1) const;
-  /// Where obstacle k is now (its centre, and its attitude).
+  /// The obstacles now: the scene's, and those added since (in order; removing one shifts the
+  /// later ones down). Where obstacle k is now: its centre.
+  const std::vector<ObstacleDesc>& obstacles() const { return obstacles_; }
   Eigen::Vector3d obstacle_position(std::size_t k) const;
+  /// Between ticks (Python): a new obstacle (its id after the drones' and any before it), one
+  /// put somewhere else (its trajectory, if any, dropped), one taken out. A reset restores the
+  /// scene's obstacles.
+  std::size_t add_obstacle(ObstacleDesc obstacle);
+  void move_obstacle(std::size_t k, const Eigen::Vector3d& p_W, const Eigen::Quaterniond& q_WO);
+  void remove_obstacle(std::size_t k);
 
   // Commands. They take effect from the next step(); the Session calls them at tick boundaries.
 
@@ -136,6 +144,7 @@ class World {
   void apply_downwash();
   void move_obstacles();
   void start_dryden(DroneRuntime& d, std::size_t i);
+  void add_obstacle_body(std::size_t k);
   void obstacle_contact(DroneRuntime& d, std::size_t drone, std::size_t obstacle, const btPersistentManifold& m);
   void mark_crashed(DroneRuntime& d, const std::string& why);
   /// Steps 2-3 for one drone; returns false when its state diverged (to be removed).
@@ -169,6 +178,8 @@ class World {
   std::vector<DroneRuntime> drones_;
   std::map<std::pair<int, int>, long> last_touch_;           ///< drone pair -> last tick they were in contact
   std::map<std::pair<int, int>, long> last_obstacle_touch_;  ///< (drone, obstacle) -> last tick in contact
+  std::vector<ObstacleDesc> obstacles_;                      ///< the scene's, then those added (World::add_obstacle)
+  int next_obstacle_id_ = 0;
   std::vector<ObstacleShape> obstacle_shapes_;
   std::vector<std::unique_ptr<btDefaultMotionState>> obstacle_motion_;  ///< kinematic ones only (else null)
   std::vector<std::unique_ptr<btRigidBody>> obstacle_bodies_;

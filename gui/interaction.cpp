@@ -262,7 +262,7 @@ std::string Interaction::click(const InputEvent& e) {
     const double lift = w.drone(sel.front()).quad->model().collision_half_extents.maxCoeff() + 0.1;
     const Eigen::Vector3d n = hit->normal.dot(ray.dir) < 0.0 ? hit->normal : Eigen::Vector3d(-hit->normal);
     p = hit->point + lift * n;
-    obstacle = w.scene().obstacles[obstacle_of_index(hit->user_index)].name;
+    obstacle = w.obstacles()[obstacle_of_index(hit->user_index)].name;
   }
   if (!p) return "the click does not meet the " + std::string(ground_picking_ ? "ground" : "target plane");
   if (ground_picking_ && obstacle.empty()) p->z() = base.z();

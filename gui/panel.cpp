@@ -354,13 +354,13 @@ void Panel::controller_section(std::size_t f) {
 }
 
 void Panel::obstacles_section() {
-  const Scene& scene = in_->session().scene();
   const World& w = in_->session().world();
+  const std::vector<ObstacleDesc>& obstacles = w.obstacles();
   const char* shapes[] = {"box", "cylinder", "sphere", "mesh"};
-  const float height = std::min(140.0f, 18.0f * static_cast<float>(scene.obstacles.size()) + 8.0f);
+  const float height = std::min(140.0f, 18.0f * static_cast<float>(obstacles.size()) + 8.0f);
   ImGui::BeginChild("obstacles", ImVec2(0, height), true);
-  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) {
-    const ObstacleDesc& o = scene.obstacles[k];
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    const ObstacleDesc& o = obstacles[k];
     const Eigen::Vector3d p = w.obstacle_position(k);
     ImGui::Text("%s  %s  at (%.1f, %.1f, %.1f)%s", o.name.c_str(), shapes[static_cast<int>(o.shape)], p.x(), p.y(), p.z(),
                 o.trajectory ? "  moving" : "");
@@ -368,7 +368,7 @@ void Panel::obstacles_section() {
   ImGui::EndChild();
   int hits = 0;
   for (std::size_t i = 0; i < w.size(); ++i) hits += w.drone(i).obstacle_collisions;
-  ImGui::Text("%zu obstacles, %d drone contacts with them so far", scene.obstacles.size(), hits);
+  ImGui::Text("%zu obstacles, %d drone contacts with them so far", obstacles.size(), hits);
 }
 
 void Panel::sensors_section() {
@@ -385,7 +385,9 @@ void Panel::sensors_section() {
     any = true;
     const char* name = r.desc->name.c_str();
     switch (r.desc->type) {
-      case SensorDesc::Type::range: ImGui::Text("%s (range): %.3f m%s", name, r.range, r.hit ? "" : "  (nothing: max_range)"); break;
+      case SensorDesc::Type::range:
+        ImGui::Text("%s (range): %.3f m%s", name, r.range, r.hit ? "" : "  (nothing: max_range)");
+        break;
       case SensorDesc::Type::lidar:
         ImGui::Text("%s (lidar): %zu of %d rays hit, scan %ld", name, r.points.size() / 3, r.desc->rays(), r.samples - 1);
         break;
@@ -393,7 +395,8 @@ void Panel::sensors_section() {
         ImGui::Text("%s (imu): a (%.2f, %.2f, %.2f) m/s2", name, r.accel.x(), r.accel.y(), r.accel.z());
         ImGui::Text("    w (%.3f, %.3f, %.3f) rad/s", r.gyro.x(), r.gyro.y(), r.gyro.z());
         break;
-      case SensorDesc::Type::camera: break;
+      case SensorDesc::Type::camera:
+        break;
     }
   }
   if (!any) ImGui::TextDisabled("no range, lidar or IMU on this drone");
@@ -639,7 +642,7 @@ void Panel::draw(int width, int height, LoopState& loop) {
   if (ImGui::CollapsingHeader("Controller", ImGuiTreeNodeFlags_DefaultOpen)) controller_section(f);
   if (ImGui::CollapsingHeader("Poles at hover", ImGuiTreeNodeFlags_DefaultOpen)) poles_section(f);
   if (ImGui::CollapsingHeader("World", ImGuiTreeNodeFlags_DefaultOpen)) world_section(loop);
-  if (!in_->session().scene().obstacles.empty() && ImGui::CollapsingHeader("Obstacles")) obstacles_section();
+  if (!in_->session().world().obstacles().empty() && ImGui::CollapsingHeader("Obstacles")) obstacles_section();
   if (in_->session().sensors() && ImGui::CollapsingHeader("Sensors", ImGuiTreeNodeFlags_DefaultOpen)) sensors_section();
   if (ImGui::CollapsingHeader("Mouse and keys")) keys_section();
   ImGui::Checkbox("plots window", &show_plots_);

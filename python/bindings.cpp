@@ -267,8 +267,8 @@ class Simulation {
   py::list obstacles() const {
     py::list out;
     const dronesim::World& world = session_->world();
-    for (std::size_t k = 0; k < scene_->obstacles.size(); ++k) {
-      const dronesim::ObstacleDesc& o = scene_->obstacles[k];
+    for (std::size_t k = 0; k < world.obstacles().size(); ++k) {
+      const dronesim::ObstacleDesc& o = world.obstacles()[k];
       py::dict d;
       d["name"] = o.name;
       const char* shapes[] = {"box", "cylinder", "sphere", "mesh"};
@@ -279,10 +279,62 @@ class Simulation {
       if (o.shape == dronesim::ObstacleDesc::Shape::cylinder || o.shape == dronesim::ObstacleDesc::Shape::sphere) d["radius"] = o.radius;
       if (o.shape == dronesim::ObstacleDesc::Shape::cylinder) d["height"] = o.height;
       if (o.mesh) d["file"] = o.mesh->file;
-      d["id"] = scene_->obstacle_id(k);
+      d["id"] = o.id;
       out.append(d);
     }
     return out;
+  }
+
+  /// The obstacle named `name` (or at index `who`), ValueError otherwise.
+  std::size_t obstacle_index(const py::handle& who) const {
+    const auto& obstacles = session_->world().obstacles();
+    if (py::isinstance<py::int_>(who)) {
+      const long k = who.cast<long>();
+      if (k < 0 || k >= static_cast<long>(obstacles.size())) value_error("no obstacle " + std::to_string(k));
+      return static_cast<std::size_t>(k);
+    }
+    const std::string name = py::str(who);
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      if (obstacles[k].name == name) return k;
+    }
+    value_error("no obstacle named '" + name + "'");
+  }
+
+  /// Adds obstacles given as in a scene file ({name, shape, ...}, or with count: several);
+  /// returns their names. Checked as the loader checks them (SceneError), names unique.
+  py::list add_obstacle(const py::dict& spec) {
+    live();
+    const std::vector<dronesim::ObstacleDesc> found = dronesim::parse_obstacles(to_yaml(spec), "add_obstacle", scene_->file);
+    for (const dronesim::ObstacleDesc& o : found) {
+      for (const dronesim::ObstacleDesc& e : session_->world().obstacles()) {
+        if (e.name == o.name) value_error("add_obstacle: an obstacle named '" + o.name + "' exists");
+      }
+    }
+    py::list names;
+    for (const dronesim::ObstacleDesc& o : found) {
+      session_->mutable_world().add_obstacle(o);
+      names.append(o.name);
+    }
+    return names;
+  }
+
+  void move_obstacle(const py::handle& who, const py::handle& position, const py::object& rpy) {
+    live();
+    const std::size_t k = obstacle_index(who);
+    Eigen::Quaterniond q = session_->world().obstacles()[k].q_WO;
+    if (!rpy.is_none()) {
+      const Eigen::Vector3d a = vec3(rpy, "move_obstacle: rpy");
+      q = Eigen::AngleAxisd(a.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(a.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(a.x(), Eigen::Vector3d::UnitX());
+    }
+    const Eigen::Vector3d p = vec3(position, "move_obstacle: position");
+    if (p.cwiseAbs().maxCoeff() > 1e6) value_error("move_obstacle: position farther than 1e6 m from the origin");
+    session_->mutable_world().move_obstacle(k, p, q);
+  }
+
+  void remove_obstacle(const py::handle& who) {
+    live();
+    session_->mutable_world().remove_obstacle(obstacle_index(who));
   }
 
   /// Drone i, which must have an external controller taking `kind` commands (ValueError otherwise).
@@ -622,6 +674,9 @@ PYBIND11_MODULE(_core, m) {
       .def("summary_json", &Simulation::summary_json)
       .def("sensors", &Simulation::sensors)
       .def("obstacles", &Simulation::obstacles)
+      .def("add_obstacle", &Simulation::add_obstacle, py::arg("spec"))
+      .def("move_obstacle", &Simulation::move_obstacle, py::arg("obstacle"), py::arg("position"), py::arg("rpy") = py::none())
+      .def("remove_obstacle", &Simulation::remove_obstacle, py::arg("obstacle"))
       .def("close", &Simulation::close)
       .def("render", &Simulation::render, py::arg("width"), py::arg("height"), py::arg("camera") = py::none(), py::arg("depth") = false,
            py::arg("segmentation") = false)

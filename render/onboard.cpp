@@ -34,7 +34,7 @@ bool OnboardCameras::needed(const Scene& scene) {
   return false;
 }
 
-OnboardCameras::OnboardCameras(const Scene& scene, const Options& options, bool own_context) : scene_(&scene), options_(options) {
+OnboardCameras::OnboardCameras(const Scene& scene, const Options& options, bool own_context) : options_(options) {
   if (own_context) gl_ = std::make_unique<HeadlessGl>();
   bool any_saved = false;
   for (std::size_t i = 0; i < scene.drones.size(); ++i) {

@@ -78,7 +78,6 @@ class OnboardCameras final : public TickObserver {
   void save(const CameraImage& image) const;
   Renderer& renderer(int width, int height);
 
-  const Scene* scene_;
   Options options_;
   std::unique_ptr<HeadlessGl> gl_;
   std::map<std::pair<int, int>, std::unique_ptr<Renderer>> renderers_;

@@ -48,8 +48,8 @@ enum RenderGroup {
   kObstacleSphere,    ///< radius 1
   kRenderGroups
 };
-inline constexpr RenderGroup kShadowCasters[] = {kBody,    kArm,         kMotor,            kProp,          kBodyLo,
-                                                 kMotorLo, kPropLo,      kObstacleBox,      kObstacleCylinder, kObstacleSphere};
+inline constexpr RenderGroup kShadowCasters[] = {
+    kBody, kArm, kMotor, kProp, kBodyLo, kMotorLo, kPropLo, kObstacleBox, kObstacleCylinder, kObstacleSphere};
 
 struct TriangleMesh;
 /// An instance of an obstacle's own mesh (drawn and shadowed like the groups).
@@ -83,7 +83,7 @@ struct RenderList {
   bool ground = false;                                      ///< draw the ground plane
   bool sky = true;                                          ///< draw the sky (else the clear colour stays)
   Eigen::Vector3f clear_colour{0.8f, 0.86f, 0.92f};
-  bool shadows = false;                                     ///< run the shadow pass
+  bool shadows = false;  ///< run the shadow pass
   /// The rectangle of the ground (x0, y0, x1, y1, m) that can be in a drone's shadow; empty
   /// (x1 < x0) without shadows. Outside it the shadow lookup would return 1 exactly.
   Eigen::Vector4f shadow_footprint{1.0f, 1.0f, -1.0f, -1.0f};

@@ -97,3 +97,28 @@ def test_observations_are_checked():
     assert obs["imu"].shape == (6,) and obs["range"].shape == (1,)
     assert obs["range"][0] == pytest.approx(1.0, abs=0.05)
     env.close()
+
+
+def test_obstacles_are_added_moved_and_removed_between_steps():
+    sim = room()
+    sim.step(10)
+    assert sim.sensors()["d"]["down"]["range"] == pytest.approx(sim.state()["position"][0, 2], abs=1e-3)
+    # A box put under the drone: the range finder reads its top at the next sample.
+    assert sim.add_obstacle({"name": "step", "shape": "box", "size": [1, 1, 0.4], "position": [0, 0, 0.2]}) == ["step"]
+    sim.step(20)
+    z = sim.state()["position"][0, 2]
+    assert sim.sensors()["d"]["down"]["range"] == pytest.approx(z - 0.4, abs=1e-3)
+    names = [o["name"] for o in sim.obstacles()]
+    assert names == ["wall", "crate", "step"]
+    sim.move_obstacle("step", [0, 0, 0.1])
+    sim.step(20)
+    assert sim.sensors()["d"]["down"]["range"] == pytest.approx(sim.state()["position"][0, 2] - 0.3, abs=1e-3)
+    sim.remove_obstacle("step")
+    sim.step(20)
+    assert sim.sensors()["d"]["down"]["range"] == pytest.approx(sim.state()["position"][0, 2], abs=1e-3)
+    with pytest.raises(ValueError):
+        sim.remove_obstacle("step")
+    with pytest.raises(ValueError):
+        sim.add_obstacle({"name": "wall", "shape": "sphere", "radius": 1, "position": [0, 5, 1]})
+    with pytest.raises(dronesim.SceneError):
+        sim.add_obstacle({"name": "x", "shape": "prism", "position": [0, 5, 1]})
