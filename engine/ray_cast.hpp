@@ -7,6 +7,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include <btBulletDynamicsCommon.h>
 #include <Eigen/Dense>
@@ -24,6 +25,15 @@ struct RayHit {
 /// The nearest body of `world` on the segment from -> to, skipping `skip` (may be null).
 std::optional<RayHit> cast_ray(btCollisionWorld& world, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                                const btCollisionObject* skip);
+
+/// A lidar scan: the rays R_WS dirs[k] from `origin`, between min_range and max_range, dirs in
+/// lidar_directions' order for a full circle of `azimuths` columns (ray k in column k % azimuths).
+/// The bodies in reach are found once and put into the azimuth columns they span, so each ray
+/// tests only those (and the few around the sensor: the ground below it, walls around it).
+/// out[k]: ray k's hit (distance from its start at min_range), or nullopt.
+void cast_scan(btCollisionWorld& world, const Eigen::Vector3d& origin, const Eigen::Matrix3d& R_WS,
+               const std::vector<Eigen::Vector3d>& dirs, int azimuths, double min_range, double max_range, const btCollisionObject* skip,
+               std::vector<std::optional<RayHit>>& out);
 
 /// Entry distance t >= 0 along the unit direction d from o into the axis-aligned box |x| <= h
 /// (local frame), with the face normal; nullopt when the ray misses it or starts inside.

@@ -178,9 +178,18 @@ void SensorSystem::take(const World& world, SensorReading& r) {
       const std::vector<Eigen::Vector3d>& dirs = directions_[static_cast<std::size_t>(&r - readings_.data())];
       r.points.clear();
       r.ranges.resize(dirs.size());
+      if (s.horizontal_fov_deg >= 360.0) {
+        // A full circle: the bodies in reach sorted into azimuth columns once (World::scan).
+        world.scan(origin, R_WS, dirs, s.points_per_channel, s.min_range, s.max_range, self, hits_);
+      } else {
+        hits_.resize(dirs.size());
+        for (std::size_t k = 0; k < dirs.size(); ++k) {
+          const Eigen::Vector3d dir_W = R_WS * dirs[k];
+          hits_[k] = world.ray_cast(origin + s.min_range * dir_W, origin + s.max_range * dir_W, self);
+        }
+      }
       for (std::size_t k = 0; k < dirs.size(); ++k) {
-        const Eigen::Vector3d dir_W = R_WS * dirs[k];
-        const std::optional<RayHit> hit = world.ray_cast(origin + s.min_range * dir_W, origin + s.max_range * dir_W, self);
+        const std::optional<RayHit>& hit = hits_[k];
         double range = s.max_range;
         if (hit) {
           range = s.min_range + hit->distance;

@@ -18,6 +18,7 @@
 #include <Eigen/Dense>
 
 #include "engine/random.hpp"
+#include "engine/ray_cast.hpp"
 #include "engine/sensor_desc.hpp"
 
 namespace dronesim {
@@ -77,6 +78,7 @@ class SensorSystem {
   std::FILE* imu_ = nullptr;
   std::string ranges_tmp_, imu_tmp_, lidar_tmp_;
   std::string buffer_;
+  std::vector<std::optional<RayHit>> hits_;  ///< a scan's, reused
   long long rays_ = 0;
 };
 

@@ -473,6 +473,12 @@ std::optional<RayHit> World::ray_cast(const Eigen::Vector3d& from, const Eigen::
   return cast_ray(*dynamics_, from, to, skip);
 }
 
+void World::scan(const Eigen::Vector3d& origin, const Eigen::Matrix3d& R_WS, const std::vector<Eigen::Vector3d>& dirs, int azimuths,
+                 double min_range, double max_range, int ignore_drone, std::vector<std::optional<RayHit>>& out) const {
+  const btCollisionObject* skip = ignore_drone >= 0 ? &drones_[static_cast<std::size_t>(ignore_drone)].quad->body() : nullptr;
+  cast_scan(*dynamics_, origin, R_WS, dirs, azimuths, min_range, max_range, skip, out);
+}
+
 void World::obstacle_contact(DroneRuntime& d, std::size_t drone, std::size_t obstacle, const btPersistentManifold& m) {
   const auto key = std::make_pair(static_cast<int>(drone), static_cast<int>(obstacle));
   const auto it = last_obstacle_touch_.find(key);

@@ -92,6 +92,9 @@ class World {
   /// The nearest thing (the ground, an obstacle, a drone other than `ignore_drone`) on the segment
   /// from `from` to `to`, world frame; nothing: nullopt (engine/ray_cast.hpp).
   std::optional<RayHit> ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int ignore_drone = -1) const;
+  /// A full-circle lidar scan from `origin` (engine/ray_cast.hpp's cast_scan), skipping `ignore_drone`.
+  void scan(const Eigen::Vector3d& origin, const Eigen::Matrix3d& R_WS, const std::vector<Eigen::Vector3d>& dirs, int azimuths,
+            double min_range, double max_range, int ignore_drone, std::vector<std::optional<RayHit>>& out) const;
   /// The obstacles now: the scene's, and those added since (in order; removing one shifts the
   /// later ones down). Where obstacle k is now: its centre.
   const std::vector<ObstacleDesc>& obstacles() const { return obstacles_; }

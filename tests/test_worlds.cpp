@@ -13,6 +13,7 @@
 #include "engine/obstacles.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
+#include "engine/sensors.hpp"
 #include "engine/session.hpp"
 #include "engine/world.hpp"
 #include "support.hpp"
@@ -210,6 +211,43 @@ obstacles:
   }
   EXPECT_EQ(n, 5760u);  // a closed room: every ray hits
   EXPECT_EQ(on_wall, n);
+}
+
+TEST(Lidar, TheBinnedScanFindsWhatEachRayCastAloneFinds) {
+  // The scan's azimuth columns only skip bodies a ray cannot meet: every ray's hit equals a
+  // single ray cast's, in a forest with a gate mesh, a ball, another drone, from a tilted sensor.
+  const Scene scene = scene_from(R"(
+drones:
+  - {name: d, model: crazyflie, position: [0.2, 0.1, 1.5], rpy: [0.2, -0.3, 0.7]}
+  - {name: other, model: seed_quad, position: [2, 0.5, 1.4]}
+obstacles:
+  - {name: tree, shape: cylinder, radius: 0.15, height: 5, count: 40, layout: random, box: {min: [-8, -8, 0], max: [8, 8, 0]}, spacing: 1.5, seed: 9}
+  - {name: gate, shape: mesh, file: assets/meshes/gate.obj, position: [-3, 0.5, 1.5], rpy: [0, 0, 0.4]}
+  - {name: ball, shape: sphere, radius: 0.5, position: [0, -3, 1.2]}
+  - {name: wall, shape: box, size: [0.2, 6, 3], position: [0, 9.5, 1.5], rpy: [0, 0, 0.3]}
+)");
+  World w(scene, 0);
+  SensorDesc lidar;
+  lidar.type = SensorDesc::Type::lidar;
+  lidar.channels = 16;
+  lidar.points_per_channel = 360;
+  lidar.vertical_fov_deg = {-30.0, 30.0};
+  const std::vector<Eigen::Vector3d> dirs = lidar_directions(lidar);
+  const ctrl::State x = w.drone(0).quad->state();
+  const Eigen::Matrix3d R = x.q_WB.toRotationMatrix();
+  std::vector<std::optional<RayHit>> scan;
+  w.scan(x.p_W, R, dirs, 360, 0.05, 20.0, 0, scan);
+  int hits = 0;
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    const Eigen::Vector3d d = R * dirs[k];
+    const std::optional<RayHit> one = w.ray_cast(x.p_W + 0.05 * d, x.p_W + 20.0 * d, 0);
+    ASSERT_EQ(one.has_value(), scan[k].has_value()) << k;
+    if (!one) continue;
+    ++hits;
+    EXPECT_NEAR(one->distance, scan[k]->distance, 1e-9) << k;
+    EXPECT_EQ(one->user_index, scan[k]->user_index) << k;
+  }
+  EXPECT_GT(hits, 2000);  // the ground, trees, the gate, the ball, the other drone
 }
 
 TEST(Sensors, NoiseIsSeededAndTheFilesAreWrittenWhole) {
