@@ -309,6 +309,14 @@ class ReachEnv(_DroneEnv):
         return 10.0 * (self._last_distance - d) + (d < 0.1)
 
 
+class VisionReachEnv(ReachEnv):
+    """ReachEnv seen through the drone's own sensors: a forward 64 x 48 RGB + depth camera and
+    the IMU (a Dict observation: "rgb", "depth", "imu", and "state" unless left out)."""
+
+    def __init__(self, observations=("state", "rgb", "depth", "imu"), **kwargs):
+        super().__init__(observations=observations, **kwargs)
+
+
 class ForestEnv(ReachEnv):
     """Reach a goal 12 m ahead through a random forest of 30 poles (a new forest each reset):
     ReachEnv's reward; touching a pole ends the episode with -10. Observes the lidar by default."""

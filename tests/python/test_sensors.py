@@ -122,3 +122,14 @@ def test_obstacles_are_added_moved_and_removed_between_steps():
         sim.add_obstacle({"name": "wall", "shape": "sphere", "radius": 1, "position": [0, 5, 1]})
     with pytest.raises(dronesim.SceneError):
         sim.add_obstacle({"name": "x", "shape": "prism", "position": [0, 5, 1]})
+
+
+def test_the_vision_env_observes_its_camera_and_imu():
+    env = envs.VisionReachEnv()
+    obs, _ = env.reset(seed=1)
+    assert obs["rgb"].shape == (48, 64, 3) and obs["rgb"].dtype == np.uint8
+    assert obs["depth"].shape == (48, 64) and obs["imu"].shape == (6,)
+    assert env.observation_space.contains(obs)
+    obs, *_ = env.step(env.action_space.sample())
+    assert obs["rgb"].std() > 0  # a real image: sky and ground
+    env.close()
