@@ -63,7 +63,11 @@ void write_png16(const std::string& path, int width, int height, const std::vect
   });
 }
 
-std::vector<std::uint16_t> read_png16(const std::string& path, int& width, int& height) {
+namespace {
+
+/// Opens `path`, reads its header and hands libpng's structures to `read` (which sets its
+/// transformations and reads the rows, throwing std::runtime_error to refuse the file).
+void read_png_file(const std::string& path, const std::function<void(png_structp, png_infop)>& read) {
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) throw std::runtime_error("cannot read " + path);
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -74,48 +78,50 @@ std::vector<std::uint16_t> read_png16(const std::string& path, int& width, int& 
   }
   png_init_io(png, f.get());
   png_read_info(png, info);
-  width = static_cast<int>(png_get_image_width(png, info));
-  height = static_cast<int>(png_get_image_height(png, info));
-  if (png_get_bit_depth(png, info) != 16 || png_get_color_type(png, info) != PNG_COLOR_TYPE_GRAY) {
+  try {
+    read(png, info);
+  } catch (...) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path + " is not a 16-bit greyscale PNG");
-  }
-  std::vector<std::uint8_t> row(2 * static_cast<std::size_t>(width));
-  std::vector<std::uint16_t> out;
-  out.reserve(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-  for (int y = 0; y < height; ++y) {
-    png_read_row(png, row.data(), nullptr);
-    for (int x = 0; x < width; ++x) {
-      out.push_back(static_cast<std::uint16_t>((row[2 * static_cast<std::size_t>(x)] << 8) | row[2 * static_cast<std::size_t>(x) + 1]));
-    }
+    throw;
   }
   png_destroy_read_struct(&png, &info, nullptr);
+}
+
+}  // namespace
+
+std::vector<std::uint16_t> read_png16(const std::string& path, int& width, int& height) {
+  std::vector<std::uint16_t> out;
+  read_png_file(path, [&](png_structp png, png_infop info) {
+    width = static_cast<int>(png_get_image_width(png, info));
+    height = static_cast<int>(png_get_image_height(png, info));
+    if (png_get_bit_depth(png, info) != 16 || png_get_color_type(png, info) != PNG_COLOR_TYPE_GRAY) {
+      throw std::runtime_error(path + " is not a 16-bit greyscale PNG");
+    }
+    std::vector<std::uint8_t> row(2 * static_cast<std::size_t>(width));
+    out.reserve(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+    for (int y = 0; y < height; ++y) {
+      png_read_row(png, row.data(), nullptr);
+      for (std::size_t x = 0; x < static_cast<std::size_t>(width); ++x) {
+        out.push_back(static_cast<std::uint16_t>((row[2 * x] << 8) | row[2 * x + 1]));
+      }
+    }
+  });
   return out;
 }
 
 Image read_png(const std::string& path) {
-  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
-  if (!f) throw std::runtime_error("cannot read " + path);
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png_create_info_struct(png);
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error("cannot decode " + path);
-  }
-  png_init_io(png, f.get());
-  png_read_info(png, info);
-  png_set_strip_16(png);
-  png_set_palette_to_rgb(png);
-  png_set_gray_to_rgb(png);
-  png_set_strip_alpha(png);
-  png_read_update_info(png, info);
-  Image img(static_cast<int>(png_get_image_width(png, info)), static_cast<int>(png_get_image_height(png, info)));
-  if (png_get_rowbytes(png, info) != static_cast<std::size_t>(img.width) * 3) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error("unsupported PNG layout in " + path);
-  }
-  for (int y = 0; y < img.height; ++y) png_read_row(png, img.at(0, y), nullptr);
-  png_destroy_read_struct(&png, &info, nullptr);
+  Image img;
+  read_png_file(path, [&](png_structp png, png_infop info) {
+    png_set_strip_16(png);
+    png_set_palette_to_rgb(png);
+    png_set_gray_to_rgb(png);
+    png_set_strip_alpha(png);
+    png_read_update_info(png, info);
+    img = Image(static_cast<int>(png_get_image_width(png, info)), static_cast<int>(png_get_image_height(png, info)));
+    if (png_get_rowbytes(png, info) != static_cast<std::size_t>(img.width) * 3)
+      throw std::runtime_error("unsupported PNG layout in " + path);
+    for (int y = 0; y < img.height; ++y) png_read_row(png, img.at(0, y), nullptr);
+  });
   return img;
 }
 
