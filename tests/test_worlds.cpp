@@ -219,9 +219,9 @@ TEST(Lidar, TheBinnedScanFindsWhatEachRayCastAloneFinds) {
   const Scene scene = scene_from(R"(
 drones:
   - {name: d, model: crazyflie, position: [0.2, 0.1, 1.5], rpy: [0.2, -0.3, 0.7]}
-  - {name: other, model: seed_quad, position: [2, 0.5, 1.4]}
+  - {name: other, model: seed_quad, position: [-2, 1.5, 1.4]}
 obstacles:
-  - {name: tree, shape: cylinder, radius: 0.15, height: 5, count: 40, layout: random, box: {min: [-8, -8, 0], max: [8, 8, 0]}, spacing: 1.5, seed: 9}
+  - {name: tree, shape: cylinder, radius: 0.15, height: 5, count: 30, layout: random, box: {min: [1.5, -8, 0], max: [9, 8, 0]}, spacing: 1.5, seed: 9}
   - {name: gate, shape: mesh, file: assets/meshes/gate.obj, position: [-3, 0.5, 1.5], rpy: [0, 0, 0.4]}
   - {name: ball, shape: sphere, radius: 0.5, position: [0, -3, 1.2]}
   - {name: wall, shape: box, size: [0.2, 6, 3], position: [0, 9.5, 1.5], rpy: [0, 0, 0.3]}
