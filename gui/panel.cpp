@@ -158,10 +158,20 @@ void Panel::sample() {
   push(hist_.att_err, d.controller->diagnostics().attitude_error(s.q_WB) * 180.0 / M_PI);
   push(hist_.thrust, d.last_wrench.thrust);
   for (int r = 0; r < 4; ++r) push(hist_.w[r], d.quad->rotor_speeds()[r]);
+  if (const SensorSystem* sensors = in_->session().sensors()) {
+    for (const SensorReading& r : sensors->readings()) {
+      if (r.drone != f || r.desc->type != SensorDesc::Type::imu) continue;
+      for (int a = 0; a < 3; ++a) push(hist_.imu[a], r.accel[a]);
+      break;
+    }
+  }
   while (!hist_.t.empty() && hist_.t.front() < w.time() - kPlotSeconds) {
     for (std::deque<float>* q : {&hist_.t, &hist_.x, &hist_.y, &hist_.z, &hist_.xr, &hist_.yr, &hist_.zr, &hist_.tilt, &hist_.att_err,
                                  &hist_.thrust, &hist_.w[0], &hist_.w[1], &hist_.w[2], &hist_.w[3]}) {
       q->pop_front();
+    }
+    for (std::deque<float>& q : hist_.imu) {
+      if (!q.empty()) q.pop_front();
     }
   }
 }
@@ -449,7 +459,8 @@ void Panel::plots_window(int width, int height) {
   const History& hs = hist_;
   // The rest of the window's height, shared out by weight.
   const float avail = std::max(180.0f, ImGui::GetContentRegionAvail().y - 6.0f * ImGui::GetStyle().ItemSpacing.y - 4.0f);
-  const auto rows = [&](float weight) { return avail * weight / 7.0f; };
+  const bool imu = !hs.imu[0].empty() && hs.imu[0].size() == hs.t.size();
+  const auto rows = [&](float weight) { return avail * weight / (imu ? 8.2f : 7.0f); };
   // Per axis: the position (solid) over its reference (faint), at least 10 cm tall.
   plot("x, reference (faint), m", hs.t, {{&hs.xr, IM_COL32(230, 80, 70, 110)}, {&hs.x, kAxisColours[0]}}, rows(1.0f), 0.1f);
   plot("y, m", hs.t, {{&hs.yr, IM_COL32(90, 190, 90, 110)}, {&hs.y, kAxisColours[1]}}, rows(1.0f), 0.1f);
@@ -462,6 +473,10 @@ void Panel::plots_window(int width, int height) {
   plot("rotor speeds, rad/s (red: beyond limits)", hs.t,
        {{&hs.w[0], kAxisColours[0]}, {&hs.w[1], kAxisColours[1]}, {&hs.w[2], kAxisColours[2]}, {&hs.w[3], IM_COL32(230, 200, 60, 255)}},
        rows(1.5f), 1.0f, static_cast<float>(m.w_min), static_cast<float>(m.w_max));
+  if (imu) {
+    plot("IMU specific force x, y, z, m/s^2", hs.t,
+         {{&hs.imu[0], kAxisColours[0]}, {&hs.imu[1], kAxisColours[1]}, {&hs.imu[2], kAxisColours[2]}}, rows(1.2f), 1.0f);
+  }
   ImGui::End();
 }
 

@@ -75,6 +75,7 @@ class Panel final : public TickListener {
  private:
   struct History {
     std::deque<float> t, x, y, z, xr, yr, zr, tilt, att_err, thrust, w[4];
+    std::deque<float> imu[3];  ///< the drone's first IMU: specific force x, y, z (empty: it has none)
   };
   void drones_section();
   void view_overlay(int view_width);
