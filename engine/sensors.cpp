@@ -208,7 +208,7 @@ void SensorSystem::take(const World& world, SensorReading& r) {
       // (alpha x r + omega x (omega x r)), less gravity, in the sensor's axes.
       const Eigen::Vector3d r_W = R_WB * s.position;
       const Eigen::Vector3d w_W = R_WB * x.w_B;
-      const Eigen::Vector3d a_W = d.accel_W + d.angular_accel_W.cross(r_W) + w_W.cross(w_W.cross(r_W));
+      const Eigen::Vector3d a_W = world.acceleration(r.drone) + world.angular_acceleration(r.drone).cross(r_W) + w_W.cross(w_W.cross(r_W));
       const Eigen::Vector3d g_W(0.0, 0.0, -world.scene().world.gravity);
       const Eigen::Vector3d f_S = R_WS.transpose() * (a_W - g_W);
       const Eigen::Vector3d w_S = s.q_BS.toRotationMatrix().transpose() * x.w_B;

@@ -72,6 +72,8 @@ void World::build() {
   rng_.seed(seed_);
   last_touch_.clear();
   last_obstacle_touch_.clear();
+  v_before_.clear();  // a new run: no tick taken yet (acceleration() reads zero)
+  w_before_.clear();
 
   collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
@@ -149,6 +151,7 @@ void World::add_obstacle_body(std::size_t k) {
   auto body = std::make_unique<btRigidBody>(info);
   body->setUserIndex(obstacle_user_index(k));
   if (o.trajectory) {
+    ++kinematic_obstacles_;
     body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
     body->setActivationState(DISABLE_DEACTIVATION);
   }
@@ -171,6 +174,7 @@ void World::move_obstacle(std::size_t k, const Eigen::Vector3d& p_W, const Eigen
   if (o.trajectory) {
     // Held where it is put from now on: a static body again.
     o.trajectory.reset();
+    --kinematic_obstacles_;
     btRigidBody& b = *obstacle_bodies_[k];
     b.setCollisionFlags(b.getCollisionFlags() & ~btCollisionObject::CF_KINEMATIC_OBJECT);
     b.setMotionState(nullptr);
@@ -182,6 +186,7 @@ void World::move_obstacle(std::size_t k, const Eigen::Vector3d& p_W, const Eigen
 }
 
 void World::remove_obstacle(std::size_t k) {
+  if (obstacles_[k].trajectory) --kinematic_obstacles_;
   dynamics_->removeRigidBody(obstacle_bodies_[k].get());
   obstacle_bodies_.erase(obstacle_bodies_.begin() + static_cast<std::ptrdiff_t>(k));
   obstacle_motion_.erase(obstacle_motion_.begin() + static_cast<std::ptrdiff_t>(k));
@@ -417,19 +422,11 @@ void World::step() {
   }
 
   if (downwash_) apply_downwash();
-  if (!obstacle_motion_.empty()) move_obstacles();
+  if (kinematic_obstacles_ > 0) move_obstacles();
 
   // maxSubSteps = 0: exactly one step of dt_, no interpolation, forces cleared afterwards.
   dynamics_->stepSimulation(dt_, 0);
   ++tick_;
-  // What an accelerometer feels: the velocity change over the tick (Bullet's semi-implicit Euler
-  // step adds dt (F + contact forces) / m + dt g to it, so this holds every force exactly).
-  for (std::size_t i = 0; i < drones_.size(); ++i) {
-    DroneRuntime& d = drones_[i];
-    if (!d.in_world) continue;
-    d.accel_W = (to_eigen(d.quad->body().getLinearVelocity()) - v_before_[i]) / dt_;
-    d.angular_accel_W = (to_eigen(d.quad->body().getAngularVelocity()) - w_before_[i]) / dt_;
-  }
   check_contacts();
   advance_waypoints();
 }
@@ -468,15 +465,27 @@ void World::move_obstacles() {
 
 Eigen::Vector3d World::obstacle_position(std::size_t k) const { return to_eigen(obstacle_bodies_[k]->getWorldTransform().getOrigin()); }
 
+const btCollisionObject* World::body_or_null(int drone) const {
+  return drone >= 0 ? &drones_[static_cast<std::size_t>(drone)].quad->body() : nullptr;
+}
+
+Eigen::Vector3d World::acceleration(std::size_t i) const {
+  if (i >= v_before_.size()) return Eigen::Vector3d::Zero();  // before the first tick
+  return (to_eigen(drones_[i].quad->body().getLinearVelocity()) - v_before_[i]) / dt_;
+}
+
+Eigen::Vector3d World::angular_acceleration(std::size_t i) const {
+  if (i >= w_before_.size()) return Eigen::Vector3d::Zero();
+  return (to_eigen(drones_[i].quad->body().getAngularVelocity()) - w_before_[i]) / dt_;
+}
+
 std::optional<RayHit> World::ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int ignore_drone) const {
-  const btCollisionObject* skip = ignore_drone >= 0 ? &drones_[static_cast<std::size_t>(ignore_drone)].quad->body() : nullptr;
-  return cast_ray(*dynamics_, from, to, skip);
+  return cast_ray(*dynamics_, from, to, body_or_null(ignore_drone));
 }
 
 void World::scan(const Eigen::Vector3d& origin, const Eigen::Matrix3d& R_WS, const std::vector<Eigen::Vector3d>& dirs, int azimuths,
                  double min_range, double max_range, int ignore_drone, std::vector<std::optional<RayHit>>& out) const {
-  const btCollisionObject* skip = ignore_drone >= 0 ? &drones_[static_cast<std::size_t>(ignore_drone)].quad->body() : nullptr;
-  cast_scan(*dynamics_, origin, R_WS, dirs, azimuths, min_range, max_range, skip, out);
+  cast_scan(*dynamics_, origin, R_WS, dirs, azimuths, min_range, max_range, body_or_null(ignore_drone), out);
 }
 
 void World::obstacle_contact(DroneRuntime& d, std::size_t drone, std::size_t obstacle, const btPersistentManifold& m) {

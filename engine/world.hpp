@@ -63,8 +63,6 @@ struct DroneRuntime {
   int obstacle_collisions = 0;                                   ///< bumps into obstacles (contact after >= 0.2 s apart)
   std::string first_obstacle;                                    ///< the first obstacle it hit ("" none)
   double first_obstacle_time = -1.0;                             ///< s
-  Eigen::Vector3d accel_W = Eigen::Vector3d::Zero();             ///< linear acceleration over the last tick, m/s^2
-  Eigen::Vector3d angular_accel_W = Eigen::Vector3d::Zero();     ///< angular acceleration over the last tick, rad/s^2
 };
 
 class World {
@@ -92,6 +90,11 @@ class World {
   /// The nearest thing (the ground, an obstacle, a drone other than `ignore_drone`) on the segment
   /// from `from` to `to`, world frame; nothing: nullopt (engine/ray_cast.hpp).
   std::optional<RayHit> ray_cast(const Eigen::Vector3d& from, const Eigen::Vector3d& to, int ignore_drone = -1) const;
+  /// Drone i's linear and angular acceleration over the last tick (world frame): its velocity
+  /// change divided by dt. Bullet's semi-implicit Euler step adds dt (F + contact forces) / m +
+  /// dt g to the velocity, so this holds every force exactly (what an accelerometer feels).
+  Eigen::Vector3d acceleration(std::size_t i) const;
+  Eigen::Vector3d angular_acceleration(std::size_t i) const;
   /// A full-circle lidar scan from `origin` (engine/ray_cast.hpp's cast_scan), skipping `ignore_drone`.
   void scan(const Eigen::Vector3d& origin, const Eigen::Matrix3d& R_WS, const std::vector<Eigen::Vector3d>& dirs, int azimuths,
             double min_range, double max_range, int ignore_drone, std::vector<std::optional<RayHit>>& out) const;
@@ -148,6 +151,7 @@ class World {
   void move_obstacles();
   void start_dryden(DroneRuntime& d, std::size_t i);
   void add_obstacle_body(std::size_t k);
+  const btCollisionObject* body_or_null(int drone) const;
   void obstacle_contact(DroneRuntime& d, std::size_t drone, std::size_t obstacle, const btPersistentManifold& m);
   void mark_crashed(DroneRuntime& d, const std::string& why);
   /// Steps 2-3 for one drone; returns false when its state diverged (to be removed).
@@ -183,6 +187,7 @@ class World {
   std::map<std::pair<int, int>, long> last_obstacle_touch_;  ///< (drone, obstacle) -> last tick in contact
   std::vector<ObstacleDesc> obstacles_;                      ///< the scene's, then those added (World::add_obstacle)
   int next_obstacle_id_ = 0;
+  std::size_t kinematic_obstacles_ = 0;  ///< obstacles on a trajectory (moved every tick)
   std::vector<ObstacleShape> obstacle_shapes_;
   std::vector<std::unique_ptr<btDefaultMotionState>> obstacle_motion_;  ///< kinematic ones only (else null)
   std::vector<std::unique_ptr<btRigidBody>> obstacle_bodies_;
