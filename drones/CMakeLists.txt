@@ -3,6 +3,7 @@ add_library(dronesim_drones
   mixer.cpp
   model.cpp
   quadrotor.cpp
+  sensor_desc.cpp
 )
 target_include_directories(dronesim_drones PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(dronesim_drones SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS})

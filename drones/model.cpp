@@ -121,6 +121,9 @@ QuadrotorModel load_model(const std::string& path) {
   if (m.has("controller")) {
     read_controller_config(m, "controller", q.controller);
   }
+  // The airframe's own sensors, which a drone takes by name (`sensors: [imu]`); their rates are
+  // checked against the world's physics_hz where a drone takes them.
+  if (m.has("sensors")) q.sensors = read_sensors(m, "sensors", kAnyRate);
   m.finish();
   return q;
 }

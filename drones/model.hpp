@@ -6,11 +6,13 @@
 #include <array>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Dense>
 
 #include "controllers/controller.hpp"
 #include "drones/mixer.hpp"
+#include "drones/sensor_desc.hpp"
 
 namespace dronesim {
 
@@ -33,6 +35,7 @@ struct QuadrotorModel {
   double rotor_inertia = 0.0;                                                ///< J_r of one rotor + propeller about its axis, kg*m^2
   bool ground_effect = false;         ///< thrust gain near the ground (default: on when the file gives prop_radius)
   ctrl::ControllerConfig controller;  ///< default controller and gains
+  std::vector<SensorDesc> sensors;    ///< the airframe's own sensors, taken by a drone that names them
 
   double arm_length() const;  ///< mean distance of the rotors from the COM in the xy plane, m
   double max_thrust() const { return 4.0 * c_f * w_max * w_max; }

@@ -16,7 +16,6 @@ add_library(dronesim_engine
   ziegler_nichols.cpp
   mesh.cpp
   obstacles.cpp
-  sensor_desc.cpp
   dryden.cpp
   sensors.cpp
   ray_cast.cpp

@@ -360,7 +360,7 @@ DroneDesc read_drone(const YamlMap& d, std::size_t i, const std::string& path, c
     dd.trajectory = read_trajectory(d.map("trajectory"), dd.init.p_W, 0.0);
   }
 
-  if (d.has("sensors")) dd.sensors = read_sensors(d, "sensors", s.world.physics_hz);
+  if (d.has("sensors")) dd.sensors = read_sensors(d, "sensors", s.world.physics_hz, dd.model->sensors);
 
   dd.controller = dd.model->controller;
   if (d.has("controller")) read_controller_config(d, "controller", dd.controller);

@@ -19,7 +19,7 @@ class Node;
 #include "engine/downwash.hpp"
 #include "engine/input.hpp"
 #include "engine/mesh.hpp"
-#include "engine/sensor_desc.hpp"
+#include "drones/sensor_desc.hpp"
 
 namespace dronesim {
 

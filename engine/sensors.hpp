@@ -1,4 +1,4 @@
-// The drones' ray-cast sensors and IMUs (engine/sensor_desc.hpp describes them), sampled after
+// The drones' ray-cast sensors and IMUs (drones/sensor_desc.hpp describes them), sampled after
 // each physics tick on their own schedules, their latest readings kept for Python and the window,
 // and written beside telemetry when the run has an output folder:
 //   ranges.csv  t,drone,sensor,range                   (m; a miss reads max_range)
@@ -19,7 +19,7 @@
 
 #include "engine/random.hpp"
 #include "engine/ray_cast.hpp"
-#include "engine/sensor_desc.hpp"
+#include "drones/sensor_desc.hpp"
 
 namespace dronesim {
 

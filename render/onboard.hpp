@@ -1,4 +1,4 @@
-// Onboard cameras: each drone's `type: camera` sensors (engine/sensor_desc.hpp) drawn from the
+// Onboard cameras: each drone's `type: camera` sensors (drones/sensor_desc.hpp) drawn from the
 // drone's own pose after the ticks they are due, through one GL context: an RGB pass (the scene
 // as the window draws it, without target stars, trails, arrows or the drone's own body; shadows
 // only if the camera asks), the depth buffer of that pass linearised to metres along the optical

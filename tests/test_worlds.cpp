@@ -374,6 +374,50 @@ TEST(Imu, TheAllanDeviationShowsWhiteNoiseThenTheRandomWalk) {
   EXPECT_NEAR(allan(ax, dt, 2500), sigma_b * std::sqrt(5.0 / 3.0), 0.3 * sigma_b * std::sqrt(5.0 / 3.0));
 }
 
+TEST(Imu, TheCrazyfliesOwnImuIsTakenByNameWithItsDataSheetNoise) {
+  // crazyflie.yaml's BMI088: 175 ug/sqrt(Hz) and 0.014 deg/s/sqrt(Hz), converted here, not copied.
+  const double accel = 175e-6 * 9.80665, gyro = 0.014 * M_PI / 180.0;
+  const Scene scene = resting_imu("imu");
+  ASSERT_EQ(scene.drones[0].sensors.size(), 1u);
+  const SensorDesc& d = scene.drones[0].sensors[0];
+  EXPECT_EQ(d.type, SensorDesc::Type::imu);
+  EXPECT_NEAR(d.accel_noise_density, accel, 1e-3 * accel);
+  EXPECT_NEAR(d.gyro_noise_density, gyro, 1e-3 * gyro);
+  EXPECT_GT(d.gyro_random_walk, 0.0);
+  // Its readings once the contact has settled (2 s): white noise of sigma sqrt(f) over the next
+  // ten seconds (the bias walks sigma_b sqrt(10 s) = 1.2e-4 rad/s in that time, 2 % of it).
+  const auto v = imu_samples(scene, 12.0);
+  double mean = 0.0, var = 0.0;
+  for (std::size_t k = 1000; k < v.size(); ++k) mean += v[k][3];
+  mean /= static_cast<double>(v.size() - 1000);
+  for (std::size_t k = 1000; k < v.size(); ++k) var += (v[k][3] - mean) * (v[k][3] - mean);
+  EXPECT_NEAR(std::sqrt(var / static_cast<double>(v.size() - 1001)), gyro * std::sqrt(d.rate_hz), 0.05 * gyro * std::sqrt(d.rate_hz));
+
+  // Renamed and slowed for a 200 Hz world; without a rate there, refused with the way out.
+  const Scene slow = scene_from(R"(
+world: {physics_hz: 200}
+drones:
+  - {name: d, model: crazyflie, position: [0, 0, 1], controller: {rate_hz: 200, position_rate_hz: 200},
+     sensors: [{from: imu, name: bmi, rate_hz: 200}]}
+)");
+  EXPECT_EQ(slow.drones[0].sensors[0].name, "bmi");
+  EXPECT_EQ(slow.drones[0].sensors[0].rate_hz, 200.0);
+  EXPECT_NEAR(slow.drones[0].sensors[0].accel_noise_density, accel, 1e-3 * accel);
+  const std::string slow_bare = refusal(
+      "world: {physics_hz: 200}\ndrones:\n  - {name: d, model: crazyflie, position: [0, 0, 1], controller: {type: external, input: rotors}, "
+      "sensors: [imu]}\n");
+  EXPECT_NE(slow_bare.find("test.yaml:3:"), std::string::npos) << slow_bare;
+  EXPECT_NE(slow_bare.find("drones[0].sensors[0]: the model's imu samples at 500 Hz, above physics_hz (200 Hz): give {from: imu, rate_hz: ...}"),
+            std::string::npos)
+      << slow_bare;
+  const std::string none = refusal("drones:\n  - {name: d, model: seed_quad, position: [0, 0, 1], sensors: [imu]}\n");
+  EXPECT_NE(none.find("drones[0].sensors[0]: the drone's model has no sensor 'imu' (it has none)"), std::string::npos) << none;
+  const std::string other = refusal("drones:\n  - {name: d, model: crazyflie, position: [0, 0, 1], sensors: [{from: lidar}]}\n");
+  EXPECT_NE(other.find("drones[0].sensors[0].from: the drone's model has no sensor 'lidar' (it has imu)"), std::string::npos) << other;
+  const std::string extra = refusal("drones:\n  - {name: d, model: crazyflie, position: [0, 0, 1], sensors: [{from: imu, size: [3, 3]}]}\n");
+  EXPECT_NE(extra.find("drones[0].sensors[0].size"), std::string::npos) << extra;
+}
+
 TEST(Imu, AnOffsetMountFeelsTheCentripetalAcceleration) {
   // Spinning about z at w with the IMU r off the axis: specific force -w^2 r along the arm (and g up).
   const Scene scene = scene_from(R"(

@@ -68,3 +68,16 @@ controller:
   lqr:
     q: [100, 100, 100, 4, 4, 4, 25, 25, 25, 0.25, 0.25, 0.25]
     r: [100, 2.5e5, 2.5e5, 2.5e5]
+# The airframe's own sensors, which a drone takes by name (`sensors: [imu]`, or
+# `{from: imu, rate_hz: 250}` in a slower world). The IMU is the Crazyflie 2.1's Bosch BMI088
+# (the 2.0 carried an InvenSense MPU-9250), white-noise densities the typical figures of Bosch's
+# data sheet BST-BMI088-DS001 (rev. 1.3, 2018; section 1, specification): accelerometer output
+# noise 175 ug/sqrt(Hz) = 175e-6 * 9.80665 = 1.716e-3 m/s^2/sqrt(Hz); gyroscope rate noise
+# 0.014 deg/s/sqrt(Hz) = 2.443e-4 rad/s/sqrt(Hz). The data sheet gives no bias random walk.
+# CHOSEN: the ADIS16448 defaults of RotorS' IMU plugin, which PX4's SITL also carries
+# (gyro 2 * 4 deg/h/sqrt(h) -> 3.8785e-5 rad/s^2/sqrt(Hz), accel 2 * 3e-3 m/s^3/sqrt(Hz)).
+# 500 Hz: the rate of the controller here (the firmware reads the BMI088 at 1 kHz).
+sensors:
+  - {type: imu, name: imu, rate_hz: 500, position: [0, 0, 0],
+     accel_noise_density: 1.716e-3, gyro_noise_density: 2.443e-4,
+     accel_random_walk: 6.0e-3, gyro_random_walk: 3.8785e-5}

@@ -1,6 +1,8 @@
-#include "engine/sensor_desc.hpp"
+#include "drones/sensor_desc.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "config/yaml_map.hpp"
@@ -138,13 +140,44 @@ const char* to_string(SensorDesc::Type type) {
   return "?";
 }
 
-std::vector<SensorDesc> read_sensors(const YamlMap& m, const char* key, double physics_hz) {
+std::vector<SensorDesc> read_sensors(const YamlMap& m, const char* key, double physics_hz, const std::vector<SensorDesc>& model_sensors) {
   const YAML::Node list = m.get(key);
   if (!list.IsSequence()) m.fail(key, "expected a list of sensors ({type: range|lidar|imu|camera, name: ..., ...})");
   std::vector<SensorDesc> out;
   std::set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    out.push_back(read_sensor(YamlMap(list[i], m.file(), m.field(key) + "[" + std::to_string(i) + "]"), physics_hz, names));
+    const std::string field = m.field(key) + "[" + std::to_string(i) + "]";
+    const bool by_name = list[i].IsScalar();
+    if (!by_name && !(list[i].IsMap() && list[i]["from"])) {
+      out.push_back(read_sensor(YamlMap(list[i], m.file(), field), physics_hz, names));
+      continue;
+    }
+    // One of the model's own sensors, by name; the map form may rename it and change its rate.
+    std::optional<YamlMap> s;
+    if (!by_name) s.emplace(list[i], m.file(), field);
+    const std::string wanted = by_name ? list[i].Scalar() : s->string("from");
+    const auto it = std::find_if(model_sensors.begin(), model_sensors.end(), [&](const SensorDesc& d) { return d.name == wanted; });
+    if (it == model_sensors.end()) {
+      std::string known;
+      for (const SensorDesc& d : model_sensors) known += (known.empty() ? "" : ", ") + d.name;
+      const std::string why = "the drone's model has no sensor '" + wanted + "' (" + (known.empty() ? "it has none" : "it has " + known) + ")";
+      if (s) s->fail("from", why);
+      m.fail_at(list[i], field, why);
+    }
+    SensorDesc d = *it;
+    if (s) {
+      d.name = s->string("name", d.name);
+      d.rate_hz = s->positive("rate_hz", d.rate_hz);
+      s->finish();
+    }
+    if (d.rate_hz > physics_hz) {
+      const std::string above = " Hz, above physics_hz (" + ctrl::format_number(physics_hz) + " Hz)";
+      if (s && s->has("rate_hz")) s->fail("rate_hz", ctrl::format_number(d.rate_hz) + above);
+      m.fail_at(list[i], field,
+                "the model's " + wanted + " samples at " + ctrl::format_number(d.rate_hz) + above + ": give {from: " + wanted + ", rate_hz: ...}");
+    }
+    if (!names.insert(d.name).second) m.fail_at(list[i], field, "duplicate sensor name '" + d.name + "' on this drone");
+    out.push_back(d);
   }
   return out;
 }

@@ -67,8 +67,14 @@ inline long sample_tick(const SensorDesc& s, long k, double physics_hz) {
   return static_cast<long>(std::llround(static_cast<double>(k) * physics_hz / s.rate_hz));
 }
 
+/// physics_hz for read_sensors where there is no world yet (a model file's sensors).
+inline constexpr double kAnyRate = 1e6;
+
 /// A drone's (or model's) `sensors:` list at `key` of `m`, every key checked; rates at most
-/// physics_hz. Throws InputError at the offending key.
-std::vector<SensorDesc> read_sensors(const YamlMap& m, const char* key, double physics_hz);
+/// physics_hz. An entry that is a name alone (`- imu`), or a map `{from: imu, name: .., rate_hz: ..}`,
+/// takes the sensor of that name from `model_sensors` (the drone's model file), with the name and
+/// rate given. Throws InputError at the offending key.
+std::vector<SensorDesc> read_sensors(const YamlMap& m, const char* key, double physics_hz,
+                                     const std::vector<SensorDesc>& model_sensors = {});
 
 }  // namespace dronesim
