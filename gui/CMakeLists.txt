@@ -11,6 +11,7 @@ pkg_check_modules(X11 REQUIRED IMPORTED_TARGET x11)  # the display-lost handler 
 set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 add_library(dronesim_gui
   panel.cpp
+  camera_inset.cpp
   overlay.cpp
   window.cpp
   display_lost.cpp

@@ -1,5 +1,7 @@
 #include "gui/panel.hpp"
 
+#include "gui/camera_inset.hpp"
+
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
@@ -390,7 +392,19 @@ void Panel::sensors_section() {
   const World& w = in_->session().world();
   ImGui::Text("%s (drawn in the view: ranges green, lidar points magenta)", w.drone(sel.front()).desc->name.c_str());
   bool any = false;
-  for (const SensorReading& r : in_->session().sensors()->readings()) {
+  if (inset_) {
+    for (const CameraImage& c : inset_->cameras().images()) {
+      if (c.drone != sel.front()) continue;
+      any = true;
+      ImGui::Text("%s (camera %dx%d, %.0f Hz): frame %ld", c.desc->name.c_str(), c.desc->width, c.desc->height, c.desc->rate_hz, c.samples - 1);
+      if (!inset_->shown) {
+        ImGui::SameLine();
+        if (ImGui::SmallButton("show")) inset_->shown = true;
+      }
+    }
+  }
+  const std::vector<SensorReading> none;
+  for (const SensorReading& r : in_->session().sensors() ? in_->session().sensors()->readings() : none) {
     if (r.drone != sel.front()) continue;
     any = true;
     const char* name = r.desc->name.c_str();
@@ -409,7 +423,7 @@ void Panel::sensors_section() {
         break;
     }
   }
-  if (!any) ImGui::TextDisabled("no range, lidar or IMU on this drone");
+  if (!any) ImGui::TextDisabled("no sensors on this drone");
 }
 
 void Panel::world_section(LoopState& loop) {
@@ -658,7 +672,7 @@ void Panel::draw(int width, int height, LoopState& loop) {
   if (ImGui::CollapsingHeader("Poles at hover", ImGuiTreeNodeFlags_DefaultOpen)) poles_section(f);
   if (ImGui::CollapsingHeader("World", ImGuiTreeNodeFlags_DefaultOpen)) world_section(loop);
   if (!in_->session().world().obstacles().empty() && ImGui::CollapsingHeader("Obstacles")) obstacles_section();
-  if (in_->session().sensors() && ImGui::CollapsingHeader("Sensors", ImGuiTreeNodeFlags_DefaultOpen)) sensors_section();
+  if ((in_->session().sensors() || inset_) && ImGui::CollapsingHeader("Sensors", ImGuiTreeNodeFlags_DefaultOpen)) sensors_section();
   if (ImGui::CollapsingHeader("Mouse and keys")) keys_section();
   ImGui::Checkbox("plots window", &show_plots_);
   ImGui::SameLine();

@@ -18,6 +18,8 @@
 
 namespace dronesim {
 
+class CameraInset;
+
 /// What the panel shows and sets about the loop around it (not part of the simulation).
 struct LoopState {
   double fps = 0.0;    ///< frames per second drawn
@@ -69,6 +71,8 @@ class Panel final : public TickListener {
   void draw(int width, int height, LoopState& loop);
   /// Labels, markers and the push line over the 3D view (between NewFrame and Render).
   void draw_view_marks(const ViewMarks& marks) const;
+  /// The window's camera inset, listed with the sensors (none: no onboard cameras).
+  void set_camera_inset(CameraInset* inset) { inset_ = inset; }
   /// Samples in the plots now (the last 10 s of the selected drone).
   std::size_t plot_samples() const { return hist_.t.size(); }
 
@@ -98,6 +102,7 @@ class Panel final : public TickListener {
   std::size_t focus() const;
 
   Interaction* in_;
+  CameraInset* inset_ = nullptr;
   std::map<std::string, std::string> typed_;   ///< edit buffers, by field
   std::map<std::string, std::string> errors_;  ///< refusals, by field
   std::string active_;                         ///< the field being typed into

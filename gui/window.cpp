@@ -11,12 +11,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "gui/camera_inset.hpp"
 #include "gui/display_lost.hpp"
 #include "gui/interaction.hpp"
 #include "gui/overlay.hpp"
@@ -265,6 +267,16 @@ int run_window(const Scene& scene, const GuiOptions& options) {
   Panel panel(input);
   session.add_listener(&panel);
   Renderer renderer(RenderOptions{view_width(fb_w), fb_h, 1024}, default_mesh_dir());
+  // Onboard cameras draw with the window's context, at their own rates, as `run` does (and save
+  // their images with --out where the scene asks); the inset shows the selected drone's.
+  std::unique_ptr<OnboardCameras> cameras;
+  std::unique_ptr<CameraInset> inset;
+  if (OnboardCameras::needed(scene)) {
+    cameras = std::make_unique<OnboardCameras>(scene, OnboardCameras::Options{options.out_dir, false}, false);
+    session.add_observer(cameras.get());
+    inset = std::make_unique<CameraInset>(*cameras, scene);
+    panel.set_camera_inset(inset.get());
+  }
   {
     const char* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const std::string renderer_name = name ? name : "";
@@ -353,6 +365,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     ImGui::NewFrame();
     panel.draw_view_marks(marks);
     panel.draw(fb_w, fb_h, loop);
+    if (inset && !input.selection().empty()) inset->draw(input.selection().front());
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 

@@ -1,5 +1,6 @@
 #include "render/onboard.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -23,6 +24,15 @@ Camera onboard_camera(const SensorDesc& s, const Eigen::Vector3d& p_W, const Eig
   const Eigen::Matrix3d R_WS = q_WB.toRotationMatrix() * s.q_BS.toRotationMatrix();
   const Eigen::Vector3d eye = p_W + q_WB * s.position;
   return Camera(eye, eye + R_WS.col(0), R_WS.col(2), s.fov_deg, s.width, s.height, s.near, s.far);
+}
+
+std::vector<SegmentationId> segmentation_ids(const Scene& scene) {
+  std::vector<SegmentationId> out(2 + scene.obstacles.size() + scene.drones.size());
+  out[0] = {"sky", "sky"};
+  out[1] = {"ground", "ground"};
+  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) out.at(static_cast<std::size_t>(scene.obstacle_id(k))) = {"obstacle", scene.obstacles[k].name};
+  for (std::size_t i = 0; i < scene.drones.size(); ++i) out.at(static_cast<std::size_t>(scene.drone_id(i))) = {"drone", scene.drones[i].name};
+  return out;
 }
 
 bool OnboardCameras::needed(const Scene& scene) {
@@ -54,14 +64,8 @@ OnboardCameras::OnboardCameras(const Scene& scene, const Options& options, bool 
   fs::create_directories(tmp_dir_);
   // The id table, once per run.
   nlohmann::json ids;
-  ids["0"] = {{"type", "sky"}, {"name", "sky"}};
-  ids["1"] = {{"type", "ground"}, {"name", "ground"}};
-  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) {
-    ids[std::to_string(scene.obstacle_id(k))] = {{"type", "obstacle"}, {"name", scene.obstacles[k].name}};
-  }
-  for (std::size_t i = 0; i < scene.drones.size(); ++i) {
-    ids[std::to_string(scene.drone_id(i))] = {{"type", "drone"}, {"name", scene.drones[i].name}};
-  }
+  const std::vector<SegmentationId> table = segmentation_ids(scene);
+  for (std::size_t id = 0; id < table.size(); ++id) ids[std::to_string(id)] = {{"type", table[id].type}, {"name", table[id].name}};
   write_file_atomically(tmp_dir_ + "/ids.json", ids.dump(2) + "\n");
   for (const CameraImage& img : images_) {
     if (saves(*img.desc, options_)) fs::create_directories(tmp_dir_ + "/" + img.label);
@@ -133,6 +137,25 @@ void render_views(Renderer& r, const Snapshot& snap, const Camera& cam, const Ca
       img.segmentation[k] = p[0] | (p[1] << 8) | (p[2] << 16);
     }
   }
+}
+
+Image depth_as_grey(const CameraImage& img) {
+  if (img.depth.empty()) return {};
+  Image out(img.desc->width, img.desc->height);
+  for (std::size_t k = 0; k < img.depth.size(); ++k) {
+    const float d = img.depth[k];
+    std::fill_n(&out.rgb[3 * k], 3, static_cast<std::uint8_t>(std::isinf(d) ? 0 : std::clamp(255.0 - 20.0 * d, 40.0, 255.0)));
+  }
+  return out;
+}
+
+Image segmentation_as_colours(const CameraImage& img) {
+  if (img.segmentation.empty()) return {};
+  static constexpr std::uint8_t kPalette[8][3] = {{0, 0, 0},     {90, 160, 90},  {230, 160, 40}, {60, 120, 230},
+                                                  {220, 60, 60}, {160, 80, 200}, {240, 240, 80}, {80, 220, 220}};
+  Image out(img.desc->width, img.desc->height);
+  for (std::size_t k = 0; k < img.segmentation.size(); ++k) std::copy_n(kPalette[img.segmentation[k] % 8], 3, &out.rgb[3 * k]);
+  return out;
 }
 
 void OnboardCameras::save(const CameraImage& img) const {

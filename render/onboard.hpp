@@ -54,6 +54,19 @@ struct ViewChannels {
 void render_views(Renderer& renderer, const Snapshot& snap, const Camera& camera, const CameraDesc& look, RenderListOptions options,
                   const ViewChannels& channels, CameraImage& out);
 
+/// What a segmentation id stands for: "sky", "ground", "obstacle" or "drone", and its name.
+struct SegmentationId {
+  std::string type, name;
+};
+/// Every id of the scene, by id (cameras/ids.json holds the same table).
+std::vector<SegmentationId> segmentation_ids(const Scene& scene);
+
+/// The depth channel for people: grey, near light (255 - 20 per metre, down to 40 at 10.75 m and
+/// beyond), black where nothing is within `far`. Empty without a depth channel.
+Image depth_as_grey(const CameraImage& image);
+/// The segmentation channel for people: a colour per id (eight, cycling; the sky, 0, black).
+Image segmentation_as_colours(const CameraImage& image);
+
 class OnboardCameras final : public TickObserver {
  public:
   struct Options {

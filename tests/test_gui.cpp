@@ -14,11 +14,17 @@
 
 #include "engine/runner.hpp"
 #include "golden.hpp"
+#include <imgui.h>
+#include <imgui_impl_opengl3.h>
+#include <yaml-cpp/yaml.h>
+
+#include "gui/camera_inset.hpp"
 #include "gui/interaction.hpp"
 #include "gui/overlay.hpp"
 #include "gui/panel.hpp"
 #include "render/capture.hpp"
 #include "render/gl_context.hpp"
+#include "render/onboard.hpp"
 #include "render/renderer.hpp"
 #include "support.hpp"
 
@@ -74,6 +80,77 @@ TEST(Golden, FrameWithThePanelOpen) {
   EXPECT_EQ(session.world().drone(0).controller->config().position.kp, Eigen::Vector3d(9, 9, 10));
   EXPECT_EQ(session.world().drone(0).waypoints.size() + 1, 2u);
   test::expect_matches_golden("panel", frame);
+}
+
+TEST(Panel, TheCameraInsetShowsTheSelectedDronesCameraInEachChannel) {
+  // GIVEN a drone with a small camera facing a wall 3 m ahead and a ball, its frames taken with
+  // the context the inset draws with (as in the window)
+  const Scene s = load_scene(YAML::Load(R"(
+name: inset
+drones:
+  - name: d
+    model: crazyflie
+    position: [0, 0, 1]
+    sensors: [{type: camera, name: fpv, size: [32, 24], fov_deg: 90, rate_hz: 30, channels: [rgb, depth, segmentation]}]
+obstacles:
+  - {name: wall, shape: box, size: [0.2, 8, 4], position: [3, 0, 2], color: [0.8, 0.78, 0.74]}
+  - {name: ball, shape: sphere, radius: 0.3, position: [1.5, 0.4, 1.0], color: [0.3, 0.6, 0.9]}
+)"),
+                             test::source_path("scenes/inset.yaml"));
+  HeadlessGl gl;
+  Session session(s, {});
+  OnboardCameras cameras(s, {}, false);
+  session.add_observer(&cameras);
+  session.step_until(0.05);
+  const CameraImage& img = cameras.images()[0];
+  ASSERT_GT(img.samples, 0);
+  Renderer renderer(RenderOptions{700, 500}, default_mesh_dir());
+  ImGuiContext* context = ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ASSERT_TRUE(ImGui_ImplOpenGL3_Init("#version 330"));
+  CameraInset inset(cameras, s);
+  const auto frame = [&] {
+    Image out;
+    for (int k = 0; k < 3; ++k) {  // an auto-sized window takes a frame to find its size
+      renderer.draw(take_snapshot(session.world()), Camera(), s.camera);
+      renderer.bind_framebuffer();
+      ImGui::GetIO().DisplaySize = ImVec2(700, 500);
+      ImGui::GetIO().DeltaTime = 1.0f / 30.0f;
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui::NewFrame();
+      inset.draw(0);
+      ImGui::Render();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      out = renderer.read_back();
+    }
+    return out;
+  };
+  // WHEN the inset is drawn in each channel THEN every sensor pixel shows, scaled up, exactly
+  const Image depth = depth_as_grey(img), seg = segmentation_as_colours(img);
+  for (const auto& [channel, expected] : {std::pair{CameraInset::Channel::rgb, &img.rgb}, std::pair{CameraInset::Channel::depth, &depth},
+                                          std::pair{CameraInset::Channel::segmentation, &seg}}) {
+    inset.set_channel(channel);
+    const Image shot = frame();
+    const CameraInset::Placement at = inset.placement();
+    ASSERT_GT(at.scale, 2.0f);
+    int wrong = 0;
+    for (int y = 0; y < 24; ++y) {
+      for (int x = 0; x < 32; ++x) {
+        const std::uint8_t* want = expected->at(x, y);
+        const std::uint8_t* got = shot.at(static_cast<int>(at.x + (static_cast<float>(x) + 0.5f) * at.scale),
+                                          static_cast<int>(at.y + (static_cast<float>(y) + 0.5f) * at.scale));
+        for (int c = 0; c < 3; ++c) wrong += std::abs(want[c] - got[c]) > 1 ? 1 : 0;
+      }
+    }
+    EXPECT_EQ(wrong, 0) << static_cast<int>(channel);
+  }
+  // The centre looks at the wall: 3 m - 0.1 m half thickness, and the wall's id.
+  EXPECT_NEAR(img.depth[12 * 32 + 16], 2.9, 0.01);
+  EXPECT_EQ(img.segmentation[12 * 32 + 16], s.obstacle_id(0));
+  // A drone without a camera shows no inset.
+  inset.draw(1);
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext(context);
 }
 
 TEST(Cli, GuiOverlayFramesShowThePanel) {

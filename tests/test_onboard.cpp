@@ -136,20 +136,33 @@ TEST(OnboardCamera, FilesAreWrittenWholeAndTheSameEveryRun) {
   EXPECT_NE(test::read_file(a + "ids.json").find("\"name\": \"wall\""), std::string::npos);
 }
 
-/// RGB | depth as grey (near light, 0 to 10 m) | segmentation in a colour per id, side by side.
+TEST(OnboardCamera, TheFpvSceneFliesItsGatesCleanWithItsCameraAndImu) {
+  // scenes/fpv.yaml: the pilot's camera takes its 30 frames a second, its model's IMU its 500
+  // samples, and neither drone touches a gate.
+  const Scene scene = load_scene(test::source_path("scenes/fpv.yaml"));
+  Session s(scene, SessionOptions{});
+  OnboardCameras cams(scene, {}, true);
+  s.add_observer(&cams);
+  s.step_until(scene.duration);
+  ASSERT_EQ(cams.images().size(), 1u);
+  EXPECT_EQ(cams.images()[0].samples, std::lround(30.0 * scene.duration) + 1);
+  EXPECT_EQ(s.sensors()->readings()[0].samples, std::lround(500.0 * scene.duration) + 1);
+  for (std::size_t i = 0; i < s.world().size(); ++i) {
+    EXPECT_EQ(s.world().drone(i).obstacle_collisions, 0) << i;
+    EXPECT_FALSE(s.world().drone(i).crashed) << i;
+  }
+}
+
+/// RGB | depth as grey | segmentation in a colour per id, side by side.
 Image strip(const CameraImage& img) {
   const int w = img.rgb.width, h = img.rgb.height;
+  const Image depth = depth_as_grey(img), seg = segmentation_as_colours(img);
   Image out(3 * w, h);
-  const std::uint8_t palette[8][3] = {{0, 0, 0},     {90, 160, 90},  {230, 160, 40}, {60, 120, 230},
-                                      {220, 60, 60}, {160, 80, 200}, {240, 240, 80}, {80, 220, 220}};
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      const std::size_t k = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
       std::copy_n(img.rgb.at(x, y), 3, out.at(x, y));
-      const float d = img.depth[k];
-      const auto g = static_cast<std::uint8_t>(std::isinf(d) ? 0 : std::clamp(255.0 - 20.0 * d, 40.0, 255.0));
-      std::fill_n(out.at(w + x, y), 3, g);
-      std::copy_n(palette[img.segmentation[k] % 8], 3, out.at(2 * w + x, y));
+      std::copy_n(depth.at(x, y), 3, out.at(w + x, y));
+      std::copy_n(seg.at(x, y), 3, out.at(2 * w + x, y));
     }
   }
   return out;
