@@ -52,6 +52,36 @@ FieldValue numbers(std::initializer_list<double> v) { return {std::vector<double
 
 FieldValue vec(const Eigen::VectorXd& v) { return {std::vector<double>(v.data(), v.data() + v.size()), {}}; }
 
+constexpr float kPlotLineWidth = 2.0f;  ///< pixels
+
+/// The points of a trace as drawn: samples that fall in one pixel column become that column's
+/// extremes in time order (one point where they span under a pixel), so a smooth trace costs a
+/// point a column however many samples it holds, and a spike inside a column still shows.
+template <class XFn, class YFn>
+std::vector<ImVec2> column_extremes(const std::deque<float>& v, XFn X, YFn Y, const std::deque<float>& t) {
+  std::vector<ImVec2> pts;
+  pts.reserve(std::min<std::size_t>(v.size(), 1024));
+  std::size_t k = 0;
+  while (k < v.size()) {
+    const float column = std::floor(X(t[k]));
+    // The column's topmost and bottommost points (screen y grows downwards), and its last.
+    ImVec2 top(X(t[k]), Y(v[k])), bottom = top, last = top;
+    std::size_t top_k = k, bottom_k = k;
+    for (++k; k < v.size() && std::floor(X(t[k])) == column; ++k) {
+      last = ImVec2(X(t[k]), Y(v[k]));
+      if (last.y < top.y) top = last, top_k = k;
+      if (last.y > bottom.y) bottom = last, bottom_k = k;
+    }
+    if (bottom.y - top.y < 1.0f) {
+      pts.push_back(last);
+    } else {
+      pts.push_back(top_k < bottom_k ? top : bottom);
+      pts.push_back(top_k < bottom_k ? bottom : top);
+    }
+  }
+  return pts;
+}
+
 /// A line plot of several series sharing one time axis, with an optional shaded band.
 /// The vertical range spans at least `min_span` (so sub-millimetre noise is not blown up to
 /// fill the plot); its two labels get as many digits as it takes to tell them apart.
@@ -92,10 +122,10 @@ void plot(const char* label, const std::deque<float>& t, std::initializer_list<s
     dl->AddRectFilled(ImVec2(p0.x, Y(band_lo)), ImVec2(p1.x, Y(lo)), IM_COL32(160, 60, 60, 70));
   }
   for (const auto& [s, c] : series) {
-    std::vector<ImVec2> pts;
-    pts.reserve(s->size());
-    for (std::size_t k = 0; k < s->size(); ++k) pts.emplace_back(X(t[k]), Y((*s)[k]));
-    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, 0, 1.5f);
+    const std::vector<ImVec2> pts = column_extremes(*s, X, Y, t);
+    // An integer width: ImGui draws it with its baked line texture, two triangles a segment
+    // (1.5 took six): llvmpipe pays per triangle, and the plots were most of the panel's cost.
+    dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, 0, kPlotLineWidth);
   }
   char top[32], bottom[32];
   for (int digits = 3; digits <= 8; ++digits) {

@@ -14,6 +14,8 @@
 #include <memory>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -31,6 +33,52 @@ namespace dronesim {
 namespace {
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+/// DRONESIM_FRAME_PHASES=1: the median time of each part of a frame, printed at exit. Each part
+/// ends with glFinish (llvmpipe rasterises when the work is flushed, so without it the cost of
+/// the 3D view would show in the swap); that stalls the pipeline, so the frame rate printed
+/// beside it is lower than without. Off, it costs nothing.
+class FramePhases {
+ public:
+  enum Phase { kSimulation, kView, kPanelBuild, kPanelDraw, kSwap, kCount };
+  FramePhases() : on_(std::getenv("DRONESIM_FRAME_PHASES") != nullptr) {}
+  void start(double t) { last_ = t; }
+  template <class Clock>
+  void mark(Phase p, Clock clock) {
+    if (!on_) return;
+    glFinish();
+    const double t = clock();
+    times_[p].push_back(t - last_);
+    last_ = t;
+  }
+  void print(int vertices, int indices) {
+    if (!on_ || times_[kView].empty()) return;
+    static const char* names[kCount] = {"simulation (and onboard cameras)", "3D view (snapshot, render list, passes)", "panel built (ImGui, CPU)", "panel drawn (GL)",
+                                        "swap"};
+    for (int p = 0; p < kCount; ++p) {
+      std::sort(times_[p].begin(), times_[p].end());
+      std::printf("frame phase: %-40s median %.2f ms\n", names[p], 1e3 * times_[p][times_[p].size() / 2]);
+    }
+    std::printf("frame phase: ImGui's last frame: %d vertices, %d indices\n", vertices, indices);
+  }
+
+ private:
+  bool on_;
+  double last_ = 0.0;
+  std::vector<double> times_[kCount];
+};
+
+/// ImGui's font atlas sampled nearest instead of bilinear: text is drawn at whole pixels, so it
+/// looks the same, and on llvmpipe, where every ImGui pixel samples the atlas (solid shapes its
+/// white texel), the panel draws in about three quarters of the time (5.0 -> 3.7 ms at 1280x800).
+/// Lines of whole-pixel width still use the atlas's baked lines (two triangles a segment, against
+/// six as geometry); sampled nearest they lose their soft fringe and read as solid lines.
+void nearest_font_sampling(ImGuiIO& io) {
+  glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<std::uintptr_t>(io.Fonts->TexID)));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glBindTexture(GL_TEXTURE_2D, 0);
+}
 
 /// What the GLFW callbacks need; held by the window's user pointer.
 struct WindowInput {
@@ -289,6 +337,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
 
   double last = now(), fps_since = last, sim_since = session.world().time();
   Pacing pacing;
+  FramePhases phases;
   long frames = 0, fps_frames = 0;
   int screenshots = 0;
   std::vector<double> frame_times;
@@ -337,7 +386,9 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     last = t;
     pacing.speed = loop.speed;
     pacing.as_fast_as_possible = loop.as_fast_as_possible;
+    phases.start(now());
     pacing.advance(session, wall_dt, now);
+    phases.mark(FramePhases::kSimulation, now);
 
     // Draw: the 3D view into the renderer's framebuffer, copied to the window; the panel over it.
     Snapshot snap = take_snapshot(session.world());
@@ -346,28 +397,41 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     const Camera camera = input.camera(snap);
     RenderList list = renderer.render_list(snap, camera, scene.camera);
     if (session.sensors()) add_sensor_lines(list, session.world(), *session.sensors(), input.selected());
-    renderer.draw(list);
+    // At render scale 1 the view is drawn straight into the window; scaled, into the renderer's
+    // own framebuffer and copied up.
+    const bool direct = renderer.options().width == view_width(fb_w) && renderer.options().height == fb_h;
+    if (!direct) renderer.draw(list);
     ViewMarks marks{&list, camera, std::nullopt, std::nullopt};
     if (callbacks.dragged) marks.drag_from = camera.project(snap.drones[*callbacks.dragged].p_W);
     if (marks.drag_from) {
       marks.drag_to = Eigen::Vector2d(x, y) * callbacks.scale;
       pull(input, *callbacks.dragged, camera, *marks.drag_to);
     }
+    // Profiling: DRONESIM_SKIP_PASSES with i leaves out the ImGui pass (renderer.cpp has the others).
+    static const char* skip = std::getenv("DRONESIM_SKIP_PASSES") ? std::getenv("DRONESIM_SKIP_PASSES") : "";
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb_w, fb_h);
+    // The panel's strip only: the view covers the rest.
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(view_width(fb_w), 0, std::max(0, fb_w - view_width(fb_w)), fb_h);
     glClearColor(0.1f, 0.1f, 0.12f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
-    renderer.blit_to_window(view_width(fb_w), fb_h);
+    glDisable(GL_SCISSOR_TEST);
+    if (direct) renderer.draw_to_window(list, view_width(fb_w), fb_h);
+    else renderer.blit_to_window(view_width(fb_w), fb_h);
     glViewport(0, 0, fb_w, fb_h);
 
+    phases.mark(FramePhases::kView, now);
     ImGui_ImplOpenGL3_NewFrame();
+    if (frames == 0) nearest_font_sampling(io);
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     panel.draw_view_marks(marks);
     panel.draw(fb_w, fb_h, loop);
     if (inset && !input.selection().empty()) inset->draw(input.selection().front());
     ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    phases.mark(FramePhases::kPanelBuild, now);
+    if (!std::strchr(skip, 'i')) ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
     ++frames;
     ++fps_frames;
@@ -390,8 +454,11 @@ int run_window(const Scene& scene, const GuiOptions& options) {
       callbacks.screenshot = false;
       input.set_note(save_screenshot(read_window(fb_w, fb_h), options.out_dir, scene.name, ++screenshots));
     }
+    phases.mark(FramePhases::kPanelDraw, now);
     glfwSwapBuffers(window);
+    phases.mark(FramePhases::kSwap, now);
   }
+  phases.print(io.MetricsRenderVertices, io.MetricsRenderIndices);
   on_display_lost({});
   const double elapsed = now() - start;
   input.close_recording();

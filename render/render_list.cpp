@@ -102,6 +102,7 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     const double z = -c.z(), r = 1.5 * d.arm_length + d.prop_radius;
     return z < -r || std::abs(c.x()) > z * tx + r * std::sqrt(1.0 + tx * tx) || std::abs(c.y()) > z * ty + r * std::sqrt(1.0 + ty * ty);
   };
+  std::vector<Label> unselected_specks;
   for (const DroneSnapshot& d : snap.drones) {
     if (static_cast<int>(&d - snap.drones.data()) == options.skip_drone || outside(d)) continue;
     // In a segmentation view every part is its drone's id, unlit.
@@ -120,7 +121,9 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     const bool detailed = arm_px >= kDetailPixels, mid = arm_px < kMidDetailPixels;
     groups[mid ? kBodyLo : kBody].push_back(part(transform(R, p, Vec3::Constant(L)), color, 0.0f));
     // Markers go by the view's own pixels (options.height may be a scaled-down render target's).
-    if (options.overlays && arm_px * camera.height() / options.height < kMarkerPixels) out.markers.push_back({p, color, d.name});
+    if (options.overlays && arm_px * camera.height() / options.height < kMarkerPixels) {
+      (d.selected ? out.markers : unselected_specks).push_back({p, color, d.name});
+    }
     // The same in the shadow map: a propeller spanning less than the PCF kernel (3 texels) leaves
     // no shape in the shadow, so its motors and propellers are left out of the shadow pass.
     const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
@@ -156,6 +159,11 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
       }
       for (const Eigen::Vector3d& w : d.waypoints) star(w, 0.6f, Vec3(1.0f, 0.7f, 0.3f));
     }
+  }
+  // Rings for every speck while there are few; past kMaxMarkers only the selected ones keep theirs
+  // (a hundred rings hid the swarm they were meant to show).
+  if (out.markers.size() + unselected_specks.size() <= kMaxMarkers) {
+    out.markers.insert(out.markers.end(), unselected_specks.begin(), unselected_specks.end());
   }
 
   for (const ObstacleSnapshot& o : snap.obstacles) {

@@ -89,7 +89,8 @@ struct RenderList {
   Eigen::Vector4f shadow_footprint{1.0f, 1.0f, -1.0f, -1.0f};
   std::vector<LineBatch> lines;  ///< trails, waypoint paths, the wind and push arrows
   std::vector<Label> labels;     ///< the wind arrow's, the targets', the pushes'
-  /// Drones whose arm spans under kMarkerPixels on screen (specks): the window rings them.
+  /// Drones whose arm spans under kMarkerPixels on screen (specks), the window rings them: all of
+  /// them up to kMaxMarkers, else the selected ones.
   std::vector<Label> markers;
 };
 
@@ -115,8 +116,10 @@ inline constexpr double kDetailPixels = 6.0;
 /// Under this (and from kDetailPixels) its body, motors and propellers are the low-polygon
 /// meshes (316 triangles a drone against 1,336): at that size they show the same outline.
 inline constexpr double kMidDetailPixels = 24.0;
-/// A drone whose arm spans fewer pixels than this is ringed by a marker in the window.
+/// A drone whose arm spans fewer pixels than this is ringed by a marker in the window...
 inline constexpr double kMarkerPixels = 5.0;
+/// ...while there are at most this many such specks; beyond, only the selected drones are.
+inline constexpr std::size_t kMaxMarkers = 16;
 /// Targets are labelled with their drone's name for scenes of up to this many drones (else only
 /// the selected drones' targets are).
 inline constexpr std::size_t kLabelAllTargets = 8;

@@ -294,7 +294,11 @@ RenderList Renderer::render_list(const Snapshot& snapshot, const Camera& camera,
 
 void Renderer::draw(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) { draw(render_list(snapshot, camera, look)); }
 
-void Renderer::draw(const RenderList& list) {
+void Renderer::draw(const RenderList& list) { draw_passes(list, gpu_->fbo, options_.width, options_.height); }
+
+void Renderer::draw_to_window(const RenderList& list, int width, int height) { draw_passes(list, 0, width, height); }
+
+void Renderer::draw_passes(const RenderList& list, unsigned target, int width, int height) {
   Gpu& g = *gpu_;
   const auto& groups = list.groups;
   const Vec3& eye = list.eye;
@@ -336,10 +340,9 @@ void Renderer::draw(const RenderList& list) {
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
-  glDisable(GL_SCISSOR_TEST);
 
   // Shadow pass: markers cast no shadow.
-  // Profiling: DRONESIM_SKIP_PASSES with s (shadow map), g (ground), d (drones) leaves them out.
+  // Profiling: DRONESIM_SKIP_PASSES with s (shadow map), g (ground), d (drones), k (sky), l (lines) leaves them out.
   static const char* skip = std::getenv("DRONESIM_SKIP_PASSES") ? std::getenv("DRONESIM_SKIP_PASSES") : "";
   if (list.shadows && !strchr(skip, 's')) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
@@ -352,10 +355,19 @@ void Renderer::draw(const RenderList& list) {
   }
 
   // Main pass.
-  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
-  glViewport(0, 0, options_.width, options_.height);
+  glBindFramebuffer(GL_FRAMEBUFFER, target);
+  glViewport(0, 0, width, height);
   glClearColor(list.clear_colour.x(), list.clear_colour.y(), list.clear_colour.z(), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  // Into the window, only the view's part is cleared: the scissor bounds glClear, the viewport does not.
+  if (target == 0) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(0, 0, width, height);
+  }
+  // With a sky, every pixel is written (the sky fills wherever the depth buffer is still clear),
+  // so only the depth is cleared: clearing costs a memory write a pixel on software GL (2 ms of a
+  // 1280x800 frame on llvmpipe for colour and depth).
+  glClear(list.sky && !strchr(skip, 'k') ? GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_SCISSOR_TEST);
 
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
@@ -399,7 +411,7 @@ void Renderer::draw(const RenderList& list) {
   }
 
   // The sky last, behind everything: its fragments run only where the depth buffer is empty.
-  if (list.sky) {
+  if (list.sky && !strchr(skip, 'k')) {
     glUseProgram(g.sky_prog);
     const Mat4 inv = view_proj.inverse();
     glUniformMatrix4fv(g.sky_inv_view_proj, 1, GL_FALSE, inv.data());
@@ -416,7 +428,8 @@ void Renderer::draw(const RenderList& list) {
   glUniformMatrix4fv(g.line_view_proj, 1, GL_FALSE, view_proj.data());
   glBindVertexArray(g.line_vao);
   glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
-  for (const LineBatch& l : list.lines) {
+  const std::vector<LineBatch> no_lines;
+  for (const LineBatch& l : strchr(skip, 'l') ? no_lines : list.lines) {
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(l.points.size() * sizeof(float)), l.points.data(), GL_STREAM_DRAW);
     glUniform3fv(g.line_color, 1, l.colour.data());
     glDrawArrays(l.strip ? GL_LINE_STRIP : GL_LINES, 0, static_cast<GLsizei>(l.points.size() / 3));

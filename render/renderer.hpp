@@ -40,6 +40,10 @@ class Renderer {
   /// the list's labels and markers to draw them over the view).
   RenderList render_list(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) const;
   void draw(const RenderList& list);
+  /// The same passes straight into the window's default framebuffer, its lower left width x
+  /// height pixels (the list built for that size): the window's view at render scale 1, which
+  /// saves the copy blit_to_window makes (2.4 ms of a frame at 1280x800 on llvmpipe).
+  void draw_to_window(const RenderList& list, int width, int height);
   /// The framebuffer's pixels, top row first.
   Image read_back() const;
   /// The depth buffer's values in [0, 1] (1: nothing drawn), top row first.
@@ -59,6 +63,8 @@ class Renderer {
   const RenderOptions& options() const { return options_; }
 
  private:
+  /// The passes into framebuffer `target` (0: the window's), width x height from its lower left.
+  void draw_passes(const RenderList& list, unsigned target, int width, int height);
   struct Gpu;
   void make_framebuffer();
 

@@ -315,13 +315,15 @@ TEST(Window, HelpOverlayCameraLimitsAndNoShortcutsWhileTyping) {
 }
 
 TEST(Window, RealTimeFigureIsSimulatedOverWallTime) {
-  // 1000 drones: frames of about a quarter second, the simulation well below real time. The
-  // panel's figure must agree with the session's own clock over the run (simulated seconds over
-  // elapsed ones, printed at exit); with the old 0.1 s cap on a frame's time it read about 1x.
+  // 1000 drones asked for at 10x real time: frames of over 0.1 s, the simulation well below the
+  // speed asked (about 1x here; the window alone reached 0.86x of real time at 1x, so 1x no longer
+  // made the case). The panel's figure must agree with the session's own clock over the run
+  // (simulated seconds over elapsed ones, printed at exit); with the old 0.1 s cap on a frame's
+  // time it read the asked-for speed instead.
   ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
   test::TempDir dir("window_rtf");
   const std::string cmd = "timeout 300 xvfb-run -a -n 97 -s '-screen 0 1280x800x24' " + std::string(DRONESIM_BINARY) + " gui " +
-                          test::source_path("scenes/swarm_1000.yaml") + " --max-frames 30 > " + dir.str() + "/log.txt 2>&1";
+                          test::source_path("scenes/swarm_1000.yaml") + " --max-frames 30 --speed 10 > " + dir.str() + "/log.txt 2>&1";
   ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
   const std::string log = test::read_file(dir.str() + "/log.txt");
   double elapsed = 0, simulated = 0, panel = 0;
@@ -334,7 +336,7 @@ TEST(Window, RealTimeFigureIsSimulatedOverWallTime) {
   simulated = std::stod(log.substr(log.rfind(' ', sim - 1) + 1));
   panel = std::stod(log.substr(fig + 17));
   const double overall = simulated / elapsed;
-  EXPECT_LT(overall, 0.8) << log;  // the case means something: slower than real time
+  EXPECT_LT(overall, 8.0) << log;  // the case means something: slower than asked
   // Within 0.6x..1.6x of it: the panel measures the last frames, the overall figure includes the
   // start-up (under the sanitizers a frame takes 1.6 s and the two differ by 35 %); the capped
   // figure was 2.5x the overall one here, 16x under the sanitizers.

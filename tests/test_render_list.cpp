@@ -123,6 +123,16 @@ TEST(RenderList, LabelsForTheWindAndTargetsMarkersForSpecksArrowsForPushes) {
   ASSERT_EQ(list.markers.size(), 1u);
   EXPECT_EQ(list.markers[0].text, "far");
   EXPECT_LT((list.markers[0].at - Eigen::Vector3f(40, 0, 1)).norm(), 1e-5f);
+  // AND past kMaxMarkers specks only the selected ones are ringed
+  Snapshot swarm;
+  for (std::size_t k = 0; k <= kMaxMarkers; ++k) swarm.drones.push_back(drone({40, static_cast<double>(k) - 8.0, 1}, 0.046));
+  EXPECT_EQ(build_render_list(swarm, camera_at({-5, 0, 1}), CameraDesc{}, RenderListOptions{}).markers.size(), 0u);
+  swarm.drones[3].selected = true;
+  const RenderList ringed = build_render_list(swarm, camera_at({-5, 0, 1}), CameraDesc{}, RenderListOptions{});
+  ASSERT_EQ(ringed.markers.size(), 1u);
+  EXPECT_LT((ringed.markers[0].at - Eigen::Vector3f(40, -5, 1)).norm(), 1e-5f);
+  swarm.drones.pop_back();
+  EXPECT_EQ(build_render_list(swarm, camera_at({-5, 0, 1}), CameraDesc{}, RenderListOptions{}).markers.size(), kMaxMarkers);
   // AND with two drones (under kLabelAllTargets) both targets are labelled, the wind and the push too
   std::vector<std::string> texts;
   for (const Label& l : list.labels) texts.push_back(l.text);
