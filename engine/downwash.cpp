@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
+#include <limits>
 
 namespace dronesim {
 namespace {
 
-long long cell_key(long long ix, long long iy) { return (ix << 32) ^ (iy & 0xffffffffLL); }
+/// Cells ordered by x then y, and within one x column by y: the three cells (ix, iy - 1 .. iy + 1)
+/// are one stretch of the sorted list. (Cell indices are clamped to 32 bits: 2e9 cells.)
+long long cell_key(long long ix, long long iy) {
+  constexpr long long kHalf = 1LL << 31;
+  return (std::clamp(ix, -kHalf, kHalf - 1) << 32) + (std::clamp(iy, -kHalf, kHalf - 1) + kHalf);
+}
 
 }  // namespace
 
@@ -34,38 +39,51 @@ Eigen::Vector3d Downwash::pair_force(const WakeSource& up, double dz, double r) 
 void Downwash::forces(const std::vector<WakeSource>& drones, std::vector<Eigen::Vector3d>& out) {
   const std::size_t n = drones.size();
   out.assign(n, Eigen::Vector3d::Zero());
-  // Sort drone indices by cell (then index): each cell's drones form one run of `order_`.
-  keys_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    keys_[i] = cell_key(static_cast<long long>(std::floor(drones[i].p_W.x() / reach_)),
-                        static_cast<long long>(std::floor(drones[i].p_W.y() / reach_)));
-  }
-  order_.resize(n);
-  std::iota(order_.begin(), order_.end(), std::size_t{0});
-  std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return keys_[a] != keys_[b] ? keys_[a] < keys_[b] : a < b; });
-  const auto run_of = [&](long long key) {
-    const auto lo = std::lower_bound(order_.begin(), order_.end(), key, [&](std::size_t i, long long k) { return keys_[i] < k; });
-    auto hi = lo;
-    while (hi != order_.end() && keys_[*hi] == key) ++hi;
-    return std::make_pair(lo, hi);
+  const auto cell_of = [&](const Eigen::Vector3d& p) {
+    return std::make_pair(static_cast<long long>(std::floor(p.x() / reach_)), static_cast<long long>(std::floor(p.y() / reach_)));
   };
+  const auto key_of = [&](std::size_t i) {
+    const auto [ix, iy] = cell_of(drones[i].p_W);
+    return cell_key(ix, iy);
+  };
+  if (sorted_.size() != n) {
+    sorted_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) sorted_[i] = {key_of(i), i};
+    std::sort(sorted_.begin(), sorted_.end());
+  } else {
+    for (Entry& e : sorted_) e.cell = key_of(e.index);
+    // Insertion sort: linear when few drones changed cells since the last step; past a budget
+    // of moves (after a reset, say) a full sort finishes it. Either gives the one sorted order.
+    std::size_t moves = 0;
+    for (std::size_t k = 1; k < n && moves <= 8 * n; ++k) {
+      const Entry e = sorted_[k];
+      std::size_t j = k;
+      for (; j > 0 && e < sorted_[j - 1]; --j, ++moves) sorted_[j] = sorted_[j - 1];
+      sorted_[j] = e;
+    }
+    if (moves > 8 * n) std::sort(sorted_.begin(), sorted_.end());
+  }
+  // A drone at or above the highest one has no wake above it.
+  double top = -std::numeric_limits<double>::infinity();
+  for (const WakeSource& d : drones) {
+    if (d.active) top = std::max(top, d.p_W.z());
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    if (!drones[i].active) continue;
+    if (!drones[i].active || drones[i].p_W.z() >= top) continue;
     const Eigen::Vector3d& p = drones[i].p_W;
-    const auto ix = static_cast<long long>(std::floor(p.x() / reach_));
-    const auto iy = static_cast<long long>(std::floor(p.y() / reach_));
+    const auto [ix, iy] = cell_of(p);
     // The 3 x 3 cells around: every source within `reach` horizontally is in one of them. Cells
-    // are visited in a fixed order and sources by index, so the sum is the same on every run.
+    // are visited in a fixed order (x, then y) and each cell's sources by index, so the sum is
+    // the same on every run; a column's three cells are one stretch of the sorted list.
     for (long long dx = -1; dx <= 1; ++dx) {
-      for (long long dy = -1; dy <= 1; ++dy) {
-        const auto [lo, hi] = run_of(cell_key(ix + dx, iy + dy));
-        for (auto it = lo; it != hi; ++it) {
-          const std::size_t j = *it;
-          if (j == i) continue;
-          const double dz = drones[j].p_W.z() - p.z();
-          if (dz <= 0.0) continue;
-          out[i] += pair_force(drones[j], dz, (drones[j].p_W - p).head<2>().norm());
-        }
+      const long long last = cell_key(ix + dx, iy + 1);
+      auto it = std::lower_bound(sorted_.begin(), sorted_.end(), Entry{cell_key(ix + dx, iy - 1), 0});
+      for (; it != sorted_.end() && it->cell <= last; ++it) {
+        const std::size_t j = it->index;
+        if (j == i) continue;
+        const double dz = drones[j].p_W.z() - p.z();
+        if (dz <= 0.0) continue;
+        out[i] += pair_force(drones[j], dz, (drones[j].p_W - p).head<2>().norm());
       }
     }
   }

@@ -42,8 +42,15 @@ class Downwash {
  private:
   DownwashDesc desc_;
   double reach_;  ///< horizontal cut-off and cell size, m
-  std::vector<long long> keys_;
-  std::vector<std::size_t> order_;
+  /// A drone's grid cell and index. Sorted by (cell, index), so each cell's drones form one run
+  /// in index order; kept from step to step, when drones have moved little, so that re-sorting
+  /// is an insertion sort over a nearly sorted list (linear) rather than a full sort.
+  struct Entry {
+    long long cell;
+    std::size_t index;
+    bool operator<(const Entry& o) const { return cell != o.cell ? cell < o.cell : index < o.index; }
+  };
+  std::vector<Entry> sorted_;
 };
 
 }  // namespace dronesim

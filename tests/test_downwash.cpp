@@ -37,20 +37,30 @@ TEST(Downwash, GridFindsWhatEveryPairFinds) {
   }
   // A column above one drone, so that some wakes are strong.
   for (int k = 1; k <= 3; ++k) drones[k].p_W = drones[0].p_W + Eigen::Vector3d(0.01 * k, 0.0, 0.4 * k);
-  std::vector<Eigen::Vector3d> grid;
-  dw.forces(drones, grid);
-  // THEN the grid's sums equal the brute-force O(N^2) sums
-  double strongest = 0.0;
-  for (std::size_t i = 0; i < drones.size(); ++i) {
-    Eigen::Vector3d brute = Eigen::Vector3d::Zero();
-    for (std::size_t j = 0; j < drones.size(); ++j) {
-      if (j == i) continue;
-      brute += dw.pair_force(drones[j], drones[j].p_W.z() - drones[i].p_W.z(), (drones[j].p_W - drones[i].p_W).head<2>().norm());
+  const auto matches_brute_force = [&](const char* when) {
+    std::vector<Eigen::Vector3d> grid;
+    dw.forces(drones, grid);
+    double strongest = 0.0;
+    for (std::size_t i = 0; i < drones.size(); ++i) {
+      Eigen::Vector3d brute = Eigen::Vector3d::Zero();
+      for (std::size_t j = 0; j < drones.size(); ++j) {
+        if (j == i) continue;
+        brute += dw.pair_force(drones[j], drones[j].p_W.z() - drones[i].p_W.z(), (drones[j].p_W - drones[i].p_W).head<2>().norm());
+      }
+      EXPECT_NEAR((grid[i] - brute).norm(), 0.0, 1e-12 * (1.0 + brute.norm())) << when << " " << i;
+      strongest = std::max(strongest, brute.norm());
     }
-    EXPECT_NEAR((grid[i] - brute).norm(), 0.0, 1e-12 * (1.0 + brute.norm())) << i;
-    strongest = std::max(strongest, brute.norm());
-  }
-  EXPECT_GT(strongest, 0.05);
+    EXPECT_GT(strongest, 0.05) << when;
+  };
+  // THEN the grid's sums equal the brute-force O(N^2) sums: at first (a full sort),
+  matches_brute_force("first");
+  // after every drone moved a little, many into other cells (the kept order, insertion-sorted),
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  for (WakeSource& d : drones) d.p_W += Eigen::Vector3d(jitter(rng), jitter(rng), 0.0);
+  matches_brute_force("moved");
+  // and after all of them jumped (past the insertion sort's budget: a full sort again)
+  for (std::size_t k = 4; k < drones.size(); ++k) drones[k].p_W.head<2>() = Eigen::Vector2d(xy(rng), xy(rng));
+  matches_brute_force("jumped");
 }
 
 TEST(Downwash, TheLowerCrazyflieNeedsMoreThrustByTheModelsAmount) {
