@@ -19,6 +19,7 @@
 #include "render/renderer.hpp"
 #include <yaml-cpp/yaml.h>
 
+#include "controllers/trajectory.hpp"
 #include "engine/scene.hpp"
 #include "engine/sensors.hpp"
 #include "engine/session.hpp"
@@ -177,6 +178,20 @@ void BM_FullTelemetry(benchmark::State& state) { full_sim(state, 1000, 500, 250,
 // gym-pybullet-drones' defaults: 240 Hz physics, 48 Hz control (here both loops at 48 Hz).
 void BM_FullGymRates(benchmark::State& state) { full_sim(state, 240, 48, 48, false); }
 
+/// The minimum-snap solve of one path against its waypoint count: linear (the system is banded).
+void BM_MinSnapPath(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::vector<Eigen::Vector3d> w;
+  std::vector<double> times;
+  for (int i = 0; i < n; ++i) {
+    w.emplace_back(std::sin(0.37 * i), std::cos(0.21 * i), 1.0);
+    times.push_back(0.5 * i);
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(ctrl::make_path(w, times, 4));
+  state.counters["s_per_waypoint"] =
+      benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void BM_LoadScene1000(benchmark::State& state) {
   const std::string path = (std::filesystem::temp_directory_path() / "dronesim_bench_scene.yaml").string();
   {
@@ -309,6 +324,7 @@ BENCHMARK(BM_FullOverRawDownwash)->Arg(100)->Arg(1000)->Unit(benchmark::kMillise
 BENCHMARK(BM_Full)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullTelemetry)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullGymRates)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MinSnapPath)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LoadScene1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Render640x480)->Arg(1)->Arg(10)->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_LidarScan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+
 namespace dronesim::ctrl {
 namespace {
 
@@ -136,13 +139,20 @@ std::unique_ptr<Trajectory> make_path(const std::vector<Eigen::Vector3d>& w, con
   const int M = static_cast<int>(w.size()) - 1;  // segments
   if (M < 1 || times.size() != w.size() || (order != 3 && order != 4)) return nullptr;
   const int D = 2 * order;  // coefficients per segment
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(D * M, D * M);
+  // The system is banded: each row touches one segment's coefficients, or two neighbours' (the
+  // continuity rows), so it is assembled sparse and solved by sparse LU: time and memory linear
+  // in the waypoints (a dense solve was cubic: 300 waypoints took 20 s, 2000 ran out of memory).
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(static_cast<std::size_t>(M) * static_cast<std::size_t>(D) * static_cast<std::size_t>(2 * D));
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(D * M, 3);
   int row = 0;
   const auto T = [&](int i) { return times[i + 1] - times[i]; };
   // Derivative m of segment i at u, in time units, into row r (coefficient sign s).
   const auto put = [&](int r, int i, int m, double u, double s) {
-    for (int k = 0; k < D; ++k) A(r, i * D + k) += s * power_derivative(k, m, u) / std::pow(T(i), m);
+    for (int k = 0; k < D; ++k) {
+      const double v = s * power_derivative(k, m, u) / std::pow(T(i), m);
+      if (v != 0.0) entries.emplace_back(r, i * D + k, v);
+    }
   };
   // At rest at both ends: position, then derivatives 1 .. order-1 zero.
   for (int m = 0; m < order; ++m) {
@@ -165,9 +175,15 @@ std::unique_ptr<Trajectory> make_path(const std::vector<Eigen::Vector3d>& w, con
       ++row;
     }
   }
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-  if (lu.rank() < D * M) return nullptr;
+  Eigen::SparseMatrix<double> A(D * M, D * M);
+  A.setFromTriplets(entries.begin(), entries.end());  // (entries at one place are summed)
+  A.makeCompressed();
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success) return nullptr;
   const Eigen::MatrixXd x = lu.solve(b);
+  // Singular or nearly so (no such path): the solution does not solve the system.
+  if (lu.info() != Eigen::Success || !x.allFinite() || (A * x - b).norm() > 1e-6 * (1.0 + b.norm())) return nullptr;
   std::vector<Eigen::MatrixXd> coeffs;
   for (int i = 0; i < M; ++i) coeffs.push_back(x.middleRows(i * D, D));
   return std::make_unique<Path>(times, std::move(coeffs));

@@ -41,6 +41,14 @@ constexpr double kMaxSeed = 9007199254740992.0;  // 2^53: every whole number up 
 // work (the sum of n^3) over a scene's formation changes; 2000 drones take about 2 s here.
 constexpr std::size_t kMaxFormationDrones = 2000;
 constexpr double kMaxCoordinate = 1e6;  ///< m: where a drone may start, on each axis
+/// Scripted and world events in one scene file.
+constexpr std::size_t kMaxEvents = 100000;
+/// A path's waypoints, each: its minimum-snap solve is linear in them (about 50 us each).
+constexpr std::size_t kMaxPathWaypoints = 20000;
+/// ...and all the paths of one scene file together (a group's drones each solve their own copy).
+constexpr long kMaxSceneWaypoints = 100000;
+/// The waypoints solved so far while one scene file loads (none outside load_scene).
+thread_local long* g_scene_waypoints = nullptr;
 constexpr double kMaxFormationWork = 4.0 * 2000.0 * 2000.0 * 2000.0;
 
 bool has_control(const std::string& s) {
@@ -206,6 +214,10 @@ TrajectoryDesc read_trajectory(const YamlMap& t, const Eigen::Vector3d& origin, 
     d.shape = ctrl::make_lissajous(place("center", origin), amp, T, t.number("phase", 0.0));
   } else if (type == "path") {
     const std::vector<Eigen::Vector3d> w = read_points(t, "waypoints");
+    if (w.size() > kMaxPathWaypoints) t.fail("waypoints", "more than 20000 waypoints in one path");
+    if (g_scene_waypoints && (*g_scene_waypoints += static_cast<long>(w.size())) > kMaxSceneWaypoints) {
+      t.fail("waypoints", "the scene's paths have more than 100000 waypoints in all (each drone of a group solves its own)");
+    }
     for (const Eigen::Vector3d& p : w) {
       if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) t.fail("waypoints", "a waypoint farther than 1e6 m from the origin");
     }
@@ -436,7 +448,8 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
                 std::vector<PositionSource>& sources) {
   const std::string name = g.string("name");
   const int count = g.positive_int("count");
-  if (count > static_cast<int>(kMaxDrones)) g.fail("count", "at most 1e6 drones");
+  // Up front, before any of them is read: with the drones already in the scene.
+  if (s.drones.size() + static_cast<std::size_t>(count) > kMaxDrones) g.fail("count", "more than 100000 drones in the scene");
   const std::vector<Eigen::Vector3d> slots = read_slots(g, static_cast<std::size_t>(count));
   GroupDesc group;
   group.name = name;
@@ -448,6 +461,14 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
   YAML::Node shared(YAML::NodeType::Map);
   for (const char* k : {"model", "controller", "trajectory", "color", "yaw", "ground_effect", "rotor_speed", "sensors"}) {
     if (g.has(k)) shared[k] = g.get(k);
+  }
+  // A shared path is solved once per drone: its waypoints count `count` times, refused up front
+  // (before the first solve) when that is over the scene's limit.
+  if (g_scene_waypoints && g.has("trajectory") && g.get("trajectory").IsMap()) {
+    const YAML::Node w = g.get("trajectory")["waypoints"];
+    if (w && w.IsSequence() && *g_scene_waypoints + static_cast<long>(w.size()) * count > kMaxSceneWaypoints) {
+      g.fail("trajectory", "the scene's paths have more than 100000 waypoints in all (each drone of a group solves its own)");
+    }
   }
   // overrides: {INDEX: {drone keys}}: one drone of the group differs (a colour, a gain, a slot).
   std::map<int, YAML::Node> overrides;
@@ -726,6 +747,8 @@ void read_drone_event(const YamlMap& e, Scene& s, double t, long tick) {
 void read_events(const YamlMap& top, const std::string& path, Scene& s) {
   const YAML::Node events = top.get("events");
   if (!events.IsSequence()) top.fail("events", "expected a list of events");
+  // Linear to load, but yaml-cpp takes about 70 us an event: 1e5 of them is 7 s.
+  if (events.size() > kMaxEvents) top.fail("events", "more than 100000 events");
   double formation_work = 0.0;
   std::map<std::string, FormationState> formations;
   for (std::size_t i = 0; i < events.size(); ++i) {
@@ -790,6 +813,11 @@ Scene load_scene(const std::string& path) { return load_scene(load_yaml_file(pat
 
 Scene load_scene(const YAML::Node& root, const std::string& path) {
   const YamlMap top(root, path, "");
+  long waypoints = 0;
+  g_scene_waypoints = &waypoints;
+  struct Reset {
+    ~Reset() { g_scene_waypoints = nullptr; }
+  } reset;
   Scene s;
   read_header(top, path, s);
   if (top.has("world")) read_world(top.map("world"), s);
@@ -806,6 +834,7 @@ Scene load_scene(const YAML::Node& root, const std::string& path) {
   SharedParts parts;
   std::set<std::string> names;
   std::vector<PositionSource> sources;
+  if (drones && drones.size() > kMaxDrones) top.fail("drones", "more than 100000 drones in the scene");
   for (std::size_t i = 0; drones && i < drones.size(); ++i) {
     const std::string field = "drones[" + std::to_string(i) + "]";
     s.drones.push_back(read_drone(YamlMap(drones[i], path, field), i, path, s, parts, names));
@@ -813,7 +842,6 @@ Scene load_scene(const YAML::Node& root, const std::string& path) {
   }
   for (std::size_t g = 0; groups && g < groups.size(); ++g)
     read_group(YamlMap(groups[g], path, "groups[" + std::to_string(g) + "]"), path, s, parts, names, sources);
-  if (s.drones.size() > kMaxDrones) top.fail(groups ? "groups" : "drones", "more than 1e6 drones");
   check_overlaps(s, sources, path);
   if (top.has("obstacles")) {
     read_obstacles(top, path, s);

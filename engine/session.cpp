@@ -38,6 +38,11 @@ DroneSummary summarise(const DroneRuntime& d, const ctrl::MetricsAccumulator& m)
 
 }  // namespace
 
+namespace {
+/// The files a run puts in its --out folder (the sensors' and cameras' folders are replaced whole).
+const std::vector<std::string> kOutputFiles = {"telemetry.csv", "summary.json", "ranges.csv", "imu.csv"};
+}  // namespace
+
 Session::Session(const Scene& scene, const SessionOptions& options)
     : scene_(&scene),
       seed_(options.seed.value_or(scene.seed)),
@@ -47,7 +52,7 @@ Session::Session(const Scene& scene, const SessionOptions& options)
       log_every_(std::lround(scene.world.physics_hz / scene.world.log_hz)),
       start_wall_(wall_now()) {
   if (!options.out_dir.empty()) {
-    std::filesystem::create_directories(options.out_dir);
+    prepare_out_dir(options.out_dir, kOutputFiles);
     telemetry_ = std::make_unique<TelemetryWriter>(options.out_dir + "/telemetry.csv");
   }
   sensors_ = std::make_unique<SensorSystem>(*world_, seed_, options.out_dir);
@@ -214,6 +219,7 @@ RunSummary Session::finish(bool interrupted) {
   if (telemetry_) {
     // Both or neither: the summary is written whole before the telemetry is committed.
     const std::string summary_path = options_.out_dir + "/summary.json";
+    check_nothing_in_the_way(options_.out_dir, kOutputFiles);  // (a folder made there during the run)
     const std::string summary_tmp = write_temporary(summary_path, to_json(s).dump(2) + "\n");
     try {
       telemetry_->commit();
@@ -225,8 +231,11 @@ RunSummary Session::finish(bool interrupted) {
     }
     telemetry_.reset();
     if (std::rename(summary_tmp.c_str(), summary_path.c_str()) != 0) {
+      // Neither, then: the telemetry just put in place goes too.
+      const std::string why = std::strerror(errno);
       std::remove(summary_tmp.c_str());
-      throw std::runtime_error("cannot write " + summary_path);
+      std::remove((options_.out_dir + "/telemetry.csv").c_str());
+      throw std::runtime_error("cannot write " + summary_path + ": " + why);
     }
   }
   return s;

@@ -39,12 +39,23 @@ std::vector<Eigen::Vector3d> layout_slots(const LayoutDesc& g, std::size_t count
     case LayoutDesc::Kind::random: {
       std::mt19937_64 rng(g.seed);
       std::uniform_real_distribution<double> u(0.0, 1.0);
+      // The slots placed so far, in cells of the spacing: a candidate closer than the spacing to
+      // one of them has it in its own or a neighbouring cell, so only those are compared (every
+      // slot was compared before: quadratic, 25 s for 1e5 drones). The same draws are accepted.
+      CellGrid placed_cells(g.spacing);
       for (std::size_t k = 0; k < count; ++k) {
         bool placed = false;
         for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
           const Eigen::Vector3d p = g.base + g.box_min + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(g.box_max - g.box_min);
-          placed = std::all_of(out.begin(), out.end(), [&](const Eigen::Vector3d& q) { return (p - q).norm() >= g.spacing; });
-          if (placed) out.push_back(p);
+          const CellGrid::Key key = placed_cells.key(p);
+          placed = true;
+          placed_cells.for_each_neighbour_cell(key, [&](const std::vector<std::size_t>& members) {
+            for (std::size_t q : members) placed = placed && (p - out[q]).norm() >= g.spacing;
+          });
+          if (placed) {
+            placed_cells.insert(key, out.size());
+            out.push_back(p);
+          }
         }
         if (!placed) {
           why = "too small for " + std::to_string(count) + " drones " + ctrl::format_number(g.spacing) + " m apart";

@@ -1,5 +1,7 @@
 #include "engine/telemetry.hpp"
 
+#include <filesystem>
+
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -112,6 +114,29 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   }
+}
+
+void check_nothing_in_the_way(const std::string& dir, const std::vector<std::string>& files) {
+  for (const std::string& name : files) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(dir + "/" + name, ec)) {
+      throw std::runtime_error("--out " + dir + ": " + name + " is a folder, in the way of the file");
+    }
+  }
+}
+
+void prepare_out_dir(const std::string& dir, const std::vector<std::string>& files) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("--out " + dir + ": cannot create: " + ec.message());
+  if (!std::filesystem::is_directory(dir, ec)) throw std::runtime_error("--out " + dir + ": not a folder");
+  // Writable: a file made and removed (access(2) answers for the real user, not the effective one).
+  const std::string probe = dir + "/.dronesim-probe";
+  std::FILE* f = std::fopen(probe.c_str(), "wb");
+  if (!f) throw std::runtime_error("--out " + dir + ": cannot write in it: " + std::strerror(errno));
+  std::fclose(f);
+  std::remove(probe.c_str());
+  check_nothing_in_the_way(dir, files);
 }
 
 }  // namespace dronesim

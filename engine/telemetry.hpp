@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "engine/world.hpp"
 
@@ -43,6 +44,12 @@ class TelemetryWriter {
 
 /// Writes `text` to path + ".tmp" and renames it onto path.
 void write_file_atomically(const std::string& path, const std::string& text);
+/// The run's output folder `dir`, made with its parents and checked before any work is done: a
+/// std::runtime_error with one line, "--out DIR: cannot create: ...", "--out DIR: cannot write
+/// in it: ..." or "--out DIR: NAME is a folder, in the way of the file", otherwise nothing.
+void prepare_out_dir(const std::string& dir, const std::vector<std::string>& files);
+/// The last of those checks alone (before the files are put in place at the end of a run).
+void check_nothing_in_the_way(const std::string& dir, const std::vector<std::string>& files);
 /// Writes `text` to path + ".tmp" and returns that name (the caller renames or removes it).
 std::string write_temporary(const std::string& path, const std::string& text);
 

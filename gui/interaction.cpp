@@ -50,7 +50,12 @@ Interaction::Interaction(Session& session, int width, int height)
   refresh();
 }
 
-Interaction::~Interaction() = default;
+Interaction::~Interaction() {
+  if (refused_ > kShownRefusals) {
+    std::fprintf(stderr, "dronesim: %ld more scripted inputs refused (the first %ld are shown above)\n", refused_ - kShownRefusals,
+                 kShownRefusals);
+  }
+}
 
 std::vector<std::size_t> Interaction::selection() const {
   std::vector<std::size_t> out;
@@ -408,8 +413,12 @@ void Interaction::before_tick(Session& session) {
     keep.swap(recording_);  // scripted input is the scene's, not the person's: not recorded
     const std::string why = handle(e);
     keep.swap(recording_);
-    if (!why.empty())
+    if (why.empty()) continue;
+    // The first few refusals each get their line; the rest are counted (a script of 1e5 bad
+    // clicks printed 1e5 lines), and the count is given when the interaction ends.
+    if (++refused_ <= kShownRefusals) {
       std::fprintf(stderr, "dronesim: t = %.3f s: scripted %s refused: %s\n", session.world().time(), kind_name(e.kind), why.c_str());
+    }
   }
 }
 

@@ -85,6 +85,8 @@ class Interaction final : public TickListener {
   double push_duration = 0.2;  ///< s
 
  private:
+  static constexpr long kShownRefusals = 5;  ///< scripted inputs refused with a line each; the rest are counted
+  long refused_ = 0;
   std::string click(const InputEvent& e);
   std::string key(const std::string& name);
   std::string set(const InputEvent& e);

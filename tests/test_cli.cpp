@@ -80,7 +80,9 @@ TEST(Cli, UnwritableOutputIsARunTimeFailureWithNoPartialFile) {
   const Result r = run_cli(
       "run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 0.1 --out " + dir.str() + "/blocker/out", dir.str());
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("dronesim: error:"), std::string::npos) << r.err;
+  // Our own line, checked before the run (not the filesystem library's "filesystem error: ...").
+  EXPECT_NE(r.err.find("dronesim: error: --out " + dir.str() + "/blocker/out: cannot create: Not a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
 }
 
 TEST(Cli, FramesAreWrittenAndVideoWithoutFfmpegIsAClearError) {
@@ -235,6 +237,16 @@ std::string big_system(int n) {
   return s;
 }
 
+/// A path trajectory through n waypoints, 0.5 s apart, as flow-style YAML.
+std::string path_of(int n) {
+  std::string w, t;
+  for (int i = 0; i < n; ++i) {
+    w += std::string(i ? ", " : "") + "[" + std::to_string(i % 50) + ", " + std::to_string(i % 7) + ", 1]";
+    t += std::string(i ? ", " : "") + std::to_string(0.5 * i);
+  }
+  return "{type: path, waypoints: [" + w + "], times: [" + t + "]}";
+}
+
 class HostileInput : public ::testing::TestWithParam<Hostile> {};
 
 const std::string kGood = "name: hostile\nduration: 1\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n";
@@ -283,6 +295,20 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"OversizedSystem", kSystem + std::string(17 << 20, '#'), "", "file: larger than the 16 MiB limit", {}, kAnalyze},
         Hostile{"MissingScene", "", "", "file: cannot read", {}, "run {dir}/nope.yaml --out {out}"},
         Hostile{"MissingReplay", "", "--replay {dir}/nope.jsonl", "file: cannot read"},
+        // Unbounded cost from valid-looking input: a path's solve is linear, and its size bounded.
+        Hostile{"PathWithTooManyWaypoints", good_drone("trajectory: " + path_of(20001)), "",
+                "trajectory.waypoints: more than 20000 waypoints in one path"},
+        Hostile{"GroupPathsTooManyWaypointsInAll",
+                "name: g\nduration: 1\ngroups:\n  - {name: g, count: 6, model: seed_quad, layout: line, spacing: 2, trajectory: " +
+                    path_of(20000) + "}\n",
+                "", "the scene's paths have more than 100000 waypoints in all"},
+        Hostile{"MillionDroneGroup", "name: g\nduration: 1\ngroups:\n  - {name: g, count: 1000000, model: seed_quad, layout: grid}\n", "",
+                "groups[0].count: more than 100000 drones in the scene"},
+        Hostile{"TooManyEvents", kGood + "events:\n" + [] {
+          std::string e;
+          for (int i = 0; i <= 100000; ++i) e += "  - {t: 1, click: [1, 1]}\n";
+          return e;
+        }(), "", "events: more than 100000 events"},
         // Silently wrong values: every float-to-integer conversion is range-checked.
         Hostile{"EventAtHugeTime", kGood + "events:\n  - {t: 1e300, drone: d0, target: [0, 0, 2]}\n", "",
                 "events[0].t: later than the limit"},
@@ -477,6 +503,17 @@ TEST(Cli, AnalyzeWeightsAreCheckedLikeFlags) {
   }
 }
 
+TEST(Cli, ManyRefusedScriptedInputsPrintAFewLinesAndACount) {
+  dronesim::test::TempDir dir("refusals");
+  std::string scene = "name: refusals\nduration: 0.5\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\nevents:\n";
+  for (int i = 0; i < 40; ++i) scene += "  - {t: " + std::to_string(0.01 * i) + ", click: [5000, 5000]}\n";
+  const Result r = run_cli("run " + dir.write("s.yaml", scene) + " --out " + dir.str() + "/o", dir.str());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 6) << r.err;  // five refusals and the count
+  EXPECT_NE(r.err.find("scripted click refused: click outside the view"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("dronesim: 35 more scripted inputs refused (the first 5 are shown above)"), std::string::npos) << r.err;
+}
+
 TEST(Cli, SummaryAndTelemetryAreWrittenBothOrNeither) {
   // GIVEN an output folder where summary.json cannot be written (a directory is in its way)
   dronesim::test::TempDir dir("both_or_neither");
@@ -487,6 +524,14 @@ TEST(Cli, SummaryAndTelemetryAreWrittenBothOrNeither) {
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/o/telemetry.csv"));
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/o/telemetry.csv.tmp"));
+  // AND a folder where summary.json itself goes is found before the run: one line, nothing written
+  std::filesystem::create_directories(dir.str() + "/p/summary.json");
+  const Result p =
+      run_cli("run " + dronesim::test::source_path("scenes/default.yaml") + " --duration 0.5 --out " + dir.str() + "/p", dir.str());
+  EXPECT_EQ(p.status, 1) << p.err;
+  EXPECT_NE(p.err.find("--out " + dir.str() + "/p: summary.json is a folder, in the way of the file"), std::string::npos) << p.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/p/telemetry.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir.str() + "/p/telemetry.csv.tmp"));
 }
 
 TEST(Cli, EveryDroneCrashingAtOnceStillGivesCompleteFiles) {

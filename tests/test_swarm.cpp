@@ -1,6 +1,10 @@
 // Swarm generation without YAML: layouts' slots, the start-overlap check, formation changes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include <random>
+
 #include <cmath>
 #include <memory>
 
@@ -57,6 +61,31 @@ TEST(Layout, RandomKeepsItsSpacingIsRepeatableAndSaysWhenTheBoxIsTooSmall) {
   g.box_max = Eigen::Vector3d(-4, -4, 0.5);  // 1 x 1 x 0.5 m cannot hold 50 drones a metre apart
   EXPECT_TRUE(layout_slots(g, 50, why).empty());
   EXPECT_NE(why.find("too small for 50 drones"), std::string::npos) << why;
+}
+
+TEST(Layout, RandomSlotsFromTheCellGridAreTheAllPairsRulesSlots) {
+  // GIVEN a crowded box about the origin (many draws refused), THEN the layout, which compares
+  // each draw with the slots in neighbouring cells only, accepts exactly the draws that comparing
+  // with every slot accepts (the rule written out here with the same random stream).
+  LayoutDesc g;
+  g.kind = LayoutDesc::Kind::random;
+  g.box_min = Eigen::Vector3d(-6, -6, -1);
+  g.box_max = Eigen::Vector3d(6, 6, 1);
+  g.spacing = 0.9;
+  g.seed = 11;
+  std::string why;
+  const auto slots = layout_slots(g, 300, why);
+  ASSERT_EQ(slots.size(), 300u) << why;
+  std::mt19937_64 rng(g.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> all_pairs;
+  while (all_pairs.size() < 300) {
+    const Eigen::Vector3d p = g.base + g.box_min + Eigen::Vector3d(u(rng), u(rng), u(rng)).cwiseProduct(g.box_max - g.box_min);
+    if (std::all_of(all_pairs.begin(), all_pairs.end(), [&](const Eigen::Vector3d& q) { return (p - q).norm() >= g.spacing; })) {
+      all_pairs.push_back(p);
+    }
+  }
+  EXPECT_EQ(slots, all_pairs);
 }
 
 TEST(Overlap, TheFirstDroneInsideAnEarlierOneIsFound) {

@@ -73,6 +73,28 @@ TEST(Trajectory, MinimumJerkPathOfOneSegmentIsTheLine) {
   }
 }
 
+TEST(Trajectory, ALongPathIsSolvedSparseAndStillPassesEveryWaypointSmoothly) {
+  // 5000 waypoints (40,000 unknowns: a dense solve would need 12.8 GB), uneven times.
+  std::vector<Eigen::Vector3d> w;
+  std::vector<double> times;
+  for (int i = 0; i < 5000; ++i) {
+    w.emplace_back(std::sin(0.37 * i), std::cos(0.21 * i), 1.0 + 0.1 * (i % 3));
+    times.push_back(i == 0 ? 0.0 : times.back() + 0.4 + 0.3 * ((i * 7) % 5) / 4.0);
+  }
+  const auto path = make_path(w, times, 4);
+  ASSERT_TRUE(path);
+  double worst = 0.0, jump = 0.0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    worst = std::max(worst, (path->at(times[i]).p - w[i]).norm());
+    if (i == 0 || i + 1 == w.size()) continue;
+    const TrajectoryPoint l = path->at(times[i] - 1e-7), r = path->at(times[i] + 1e-7);
+    jump = std::max(jump, (l.v - r.v).norm() + (l.a - r.a).norm());
+  }
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_LT(jump, 1e-4);
+  EXPECT_LT(path->at(times.back()).v.norm(), 1e-8);
+}
+
 TEST(Trajectory, MinimumSnapPathPassesItsWaypointsSmoothlyAndStartsAndEndsAtRest) {
   const std::vector<Eigen::Vector3d> w{{0, 0, 1}, {1, 1, 1.5}, {2, 0, 2}, {1, -1, 1.5}, {0, 0, 1}};
   const std::vector<double> times{0.0, 1.5, 3.5, 5.0, 7.0};
