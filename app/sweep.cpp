@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -275,6 +276,8 @@ Plan expand(const Options& opt) {
     }
     plan.variants.push_back(std::move(var));
   }
+  plan.drone_ticks = static_cast<double>(base_scene.drones.size()) * base_scene.duration * base_scene.world.physics_hz *
+                     static_cast<double>(plan.variants.size());
   return plan;
 }
 
@@ -424,7 +427,36 @@ int run_parallel(const fs::path& dir, const Options& opt, const std::string& par
 
 }  // namespace
 
+/// What a drone-tick costs on one core, for estimates (the run budget's figure).
+constexpr double kSecondsPerDroneTick = 0.5e-6;
+
+/// The --hosts file, before anything is written: a regular file whose every line (past blank ones
+/// and # comments) is an ssh login as GNU parallel reads them: [N/][ssh command ][user@]host, or
+/// ':' for this machine. Throws InputError at the first line that is not.
+void check_hosts_file(const std::string& path) {
+  check_input_file(path, 1u << 20);
+  std::ifstream f(path);
+  if (!f) throw InputError(path, 1, 1, "hosts", "cannot read");
+  static const std::regex kLogin(R"(^(\d+/)?(([A-Za-z0-9_./=-]+ +)*)([A-Za-z0-9_.+-]+(:[^@ ]*)?@)?[A-Za-z0-9_.:\[\]-]+$)");
+  std::string line;
+  int n = 0, logins = 0;
+  while (std::getline(f, line)) {
+    ++n;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const auto last = line.find_last_not_of(" \t\r");
+    const std::string login = line.substr(first, last - first + 1);
+    if (login != ":" && !std::regex_match(login, kLogin)) {
+      throw InputError(path, n, static_cast<int>(first) + 1, "hosts",
+                       "not an ssh login ([N/][user@]host, or ':' for this machine): '" + login + "'");
+    }
+    ++logins;
+  }
+  if (logins == 0) throw InputError(path, 1, 1, "hosts", "no ssh login in the file");
+}
+
 int run(const Options& opt) {
+  if (!opt.hosts.empty()) check_hosts_file(opt.hosts);
   std::string parallel;
   if (opt.emit.empty()) {
     parallel = find_on_path("parallel");
@@ -492,7 +524,28 @@ int run(const Options& opt) {
     std::printf("sweep: %s/jobs.txt holds one command per variant; then `dronesim sweep --gather %s`\n", dir.c_str(), dir.c_str());
     return 0;
   }
+  // What it is about to do, before it does it: a count, the parallelism, a time by the figure
+  // the run budget uses (0.5 us a drone-tick on one core).
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const double at_once = opt.jobs > 0 ? static_cast<double>(opt.jobs) : static_cast<double>(cores);
+  const double cpu_seconds = plan.drone_ticks * kSecondsPerDroneTick;
+  std::printf("sweep: running %zu variants, %s at a time%s: about %s of one core's time, about %s at that rate\n", plan.variants.size(),
+              opt.jobs > 0 ? std::to_string(opt.jobs).c_str() : (std::to_string(cores) + " (one per core)").c_str(),
+              opt.hosts.empty() ? "" : " on each host", clock_text(cpu_seconds).c_str(), clock_text(cpu_seconds / at_once).c_str());
+  std::fflush(stdout);
   const int status = run_parallel(dir, opt, parallel, plan.variants.size());
+  // Nothing ran at all (GNU parallel could not start a job: a host it cannot reach, say): leave
+  // nothing behind but the one line, as a refused sweep does.
+  if (status != 0 && status < 128 && !opt.resume) {
+    const std::map<int, int> ran = read_joblog(dir / "joblog.txt");
+    const bool any_ok = std::any_of(ran.begin(), ran.end(), [](const auto& kv) { return kv.second == 0; });
+    if (!any_ok && std::none_of(plan.variants.begin(), plan.variants.end(),
+                                [&](const Variant& v) { return fs::exists(dir / "runs" / v.id / "summary.json"); })) {
+      fs::remove_all(dir);
+      std::fprintf(stderr, "dronesim: error: sweep: no run finished (GNU parallel exit %d); %s removed\n", status, dir.c_str());
+      return 1;
+    }
+  }
   const int gathered = gather(dir.string(), opt.metric, false, opt.columns);
   if (status >= 128) {
     std::fprintf(stderr, "sweep: interrupted; `dronesim sweep ... --resume` runs only what is missing\n");

@@ -53,6 +53,7 @@ struct Variant {
 
 struct Plan {
   std::string scene;              ///< the scene file, absolute
+  double drone_ticks = 0.0;       ///< the base scene's drones x physics ticks, times the variants (an estimate)
   std::vector<std::string> keys;  ///< the swept keys, as given
   std::vector<Variant> variants;
 };

@@ -236,3 +236,45 @@ def test_hosts_go_to_gnu_parallel_as_its_sshloginfile(tmp_path):
     lines = (out / "joblog.txt").read_text().splitlines()[1:]
     assert len(lines) == 3 and all(line.split("\t")[1] == ":" for line in lines)
     assert [row["status"] for row in read_csv(out / "sweep.csv")] == ["ok"] * 3
+
+
+@pytest.mark.parametrize("text,says", [
+    ("@@@ !!!\n", "hosts.txt:1:1: hosts: not an ssh login ([N/][user@]host, or ':' for this machine): '@@@ !!!'"),
+    ("# only a comment\n\n", "hosts.txt:1:1: hosts: no ssh login in the file"),
+    ("good.example\n  bad host; rm -rf /\n", "hosts.txt:2:3: hosts: not an ssh login"),
+])
+def test_a_bad_hosts_file_is_one_line_before_anything_is_written(tmp_path, text, says):
+    hosts = tmp_path / "hosts.txt"
+    hosts.write_text(text)
+    out = tmp_path / "sweep"
+    r = dronesim("sweep", SCENE, "--seeds", "1..2", "--out", str(out), "--hosts", str(hosts))
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.count("\n") == 1 and says in r.stderr, r.stderr
+    assert not out.exists() and list(tmp_path.iterdir()) == [hosts]
+
+
+def test_a_missing_hosts_file_is_one_line(tmp_path):
+    out = tmp_path / "sweep"
+    r = dronesim("sweep", SCENE, "--out", str(out), "--hosts", str(tmp_path / "nope.txt"))
+    assert r.returncode == 2 and "nope.txt:1:1: hosts: cannot read" in r.stderr, r.stderr
+    assert not out.exists()
+
+
+def test_a_host_that_cannot_be_reached_leaves_nothing_behind(tmp_path):
+    # A port nobody listens on: ssh is refused at once (or is missing: GNU parallel fails too).
+    hosts = tmp_path / "hosts.txt"
+    hosts.write_text("ssh -p 1 -o BatchMode=yes 127.0.0.1\n")
+    out = tmp_path / "sweep"
+    r = dronesim("sweep", SCENE, "--seeds", "1..2", "--out", str(out), "--hosts", str(hosts))
+    assert r.returncode == 1, r.stderr
+    assert "dronesim: error: sweep: no run finished" in r.stderr and "removed" in r.stderr, r.stderr
+    assert not out.exists()
+
+
+def test_it_says_how_many_runs_at_once_and_how_long_before_running(tmp_path):
+    r = dronesim("sweep", SCENE, "--seeds", "1..3", "--jobs", "2", "--out", str(tmp_path / "a"))
+    assert r.returncode == 0, r.stderr
+    assert "sweep: running 3 variants, 2 at a time: about " in r.stdout, r.stdout
+    r = dronesim("sweep", SCENE, "--seeds", "1..2", "--jobs", "0", "--out", str(tmp_path / "b"))
+    assert r.returncode == 0, r.stderr
+    assert "(one per core) at a time" in r.stdout, r.stdout
