@@ -91,6 +91,14 @@ struct WindowInput {
   Eigen::Vector2d last_click = Eigen::Vector2d::Zero();
   std::optional<std::size_t> dragged{};  ///< Ctrl + left drag: the drone being pulled
   bool screenshot = false;               ///< F12 asked for one
+  /// Left-button presses and releases since the last frame, handled after ImGui::NewFrame, when
+  /// ImGui knows whether the cursor is over one of its windows now. Decided in the callback, a
+  /// click made as the cursor arrived over the panel (in the same frame) also reached the view.
+  struct Button {
+    int action, mods;
+    double x, y;  ///< window pixels
+  };
+  std::vector<Button> buttons{};
 };
 
 WindowInput& state(GLFWwindow* w) { return *static_cast<WindowInput*>(glfwGetWindowUserPointer(w)); }
@@ -102,10 +110,16 @@ constexpr double kClickPixels = 4.0;
 constexpr double kDoubleClickSeconds = 0.35, kDoubleClickPixels = 6.0;
 
 void on_mouse_button(GLFWwindow* w, int button, int action, int mods) {
-  WindowInput& s = state(w);
   if (button != GLFW_MOUSE_BUTTON_LEFT) return;
   double x = 0, y = 0;
   glfwGetCursorPos(w, &x, &y);
+  state(w).buttons.push_back({action, mods, x, y});
+}
+
+/// One left-button event, after ImGui::NewFrame (WantCaptureMouse is for the cursor as it is now).
+void handle_button(WindowInput& s, const WindowInput::Button& b) {
+  const int action = b.action, mods = b.mods;
+  const double x = b.x, y = b.y;
   const Eigen::Vector2d pixel = Eigen::Vector2d(x, y) * s.scale;
   if (action == GLFW_PRESS) {
     s.left_down = !ImGui::GetIO().WantCaptureMouse;
@@ -426,6 +440,8 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     if (frames == 0) nearest_font_sampling(io);
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
+    for (const WindowInput::Button& b : callbacks.buttons) handle_button(callbacks, b);
+    callbacks.buttons.clear();
     panel.draw_view_marks(marks);
     panel.draw(fb_w, fb_h, loop);
     if (inset && !input.selection().empty()) inset->draw(input.selection().front());

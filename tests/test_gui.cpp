@@ -360,6 +360,25 @@ TEST(Window, RunsUnderXvfbAndItsScreenshotIsNotBlank) {
   EXPECT_NE(test::read_file(dir.str() + "/log.txt").find("200 frames"), std::string::npos);
 }
 
+TEST(Window, APressAsTheCursorArrivesOverTheInsetIsTheInsetsNotTheViews) {
+  // A press made in the same frame as the cursor reached the camera inset (ground behind it)
+  // was decided with the last frame's hover: it reached the view as a click and moved the target.
+  ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
+  ASSERT_TRUE(on_path("xdotool")) << "xdotool is missing (tools/setup.sh installs it)";
+  test::TempDir dir("inset_click");
+  const std::string rec = dir.str() + "/session.jsonl";
+  const std::string cmd = "timeout 300 xvfb-run -a -n 99 -s '-screen 0 1280x800x24' " + test::source_path("tests/gui_inset_click.sh") + " " +
+                          DRONESIM_BINARY + " " + test::source_path("scenes/fpv.yaml") + " " + rec + " " + dir.str() + "/live > " +
+                          dir.str() + "/log.txt 2>&1";
+  ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
+  const std::string recording = test::read_file(rec);
+  long clicks = 0;
+  for (std::size_t at = 0; (at = recording.find("\"kind\":\"click\"", at)) != std::string::npos; ++at) ++clicks;
+  EXPECT_EQ(clicks, 1) << recording;  // the one made in the open view
+  EXPECT_NE(recording.find("\"pixel\":[600.0,450.0]"), std::string::npos) << recording;
+  EXPECT_EQ(recording.find("\"pixel\":[160.0,300.0]"), std::string::npos) << recording;
+}
+
 TEST(Window, SessionRecordedWithSyntheticInputReplaysIdentically) {
   ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run is missing (tools/setup.sh installs xvfb)";
   ASSERT_TRUE(on_path("xdotool")) << "xdotool is missing (tools/setup.sh installs it)";
