@@ -6,6 +6,7 @@
 set -eu
 bin=$1 scene=$2 rec=$3 out=$4
 . "$(dirname "$0")/gui_lib.sh"
+sleep 3  # frames enough for the inset to be up (under the sanitizers a frame is slow)
 xdotool mousemove 160 300 mousedown 1; sleep 0.15; xdotool mouseup 1; sleep 0.5
 xdotool mousemove 600 450; sleep 0.3; hold 1
 sleep 0.5; key Escape
