@@ -227,7 +227,9 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     // The budget checks (--budget) should stop a scene this large before it starts; if one gets
     // through, the user still gets our line, not the library's name for it.
-    std::fprintf(stderr, "dronesim: error: out of memory: the scene asks for more than this machine has (the run budget: --max-memory, --max-work)\n");
+    std::fprintf(
+        stderr,
+        "dronesim: error: out of memory: the scene asks for more than this machine has (the run budget: --max-memory, --max-work)\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dronesim: error: %s\n", e.what());

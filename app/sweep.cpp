@@ -536,15 +536,13 @@ int run(const Options& opt) {
   const int status = run_parallel(dir, opt, parallel, plan.variants.size());
   // Nothing ran at all (GNU parallel could not start a job: a host it cannot reach, say): leave
   // nothing behind but the one line, as a refused sweep does.
-  if (status != 0 && status < 128 && !opt.resume) {
-    const std::map<int, int> ran = read_joblog(dir / "joblog.txt");
-    const bool any_ok = std::any_of(ran.begin(), ran.end(), [](const auto& kv) { return kv.second == 0; });
-    if (!any_ok && std::none_of(plan.variants.begin(), plan.variants.end(),
-                                [&](const Variant& v) { return fs::exists(dir / "runs" / v.id / "summary.json"); })) {
-      fs::remove_all(dir);
-      std::fprintf(stderr, "dronesim: error: sweep: no run finished (GNU parallel exit %d); %s removed\n", status, dir.c_str());
-      return 1;
-    }
+  if (status != 0 && status < 128 && !opt.resume && std::none_of(plan.variants.begin(), plan.variants.end(), [&](const Variant& v) {
+        return fs::exists(dir / "runs" / v.id / "summary.json");
+      })) {
+    // (A run's summary.json is the mark of a finished run, written last.)
+    fs::remove_all(dir);
+    std::fprintf(stderr, "dronesim: error: sweep: no run finished (GNU parallel exit %d); %s removed\n", status, dir.c_str());
+    return 1;
   }
   const int gathered = gather(dir.string(), opt.metric, false, opt.columns);
   if (status >= 128) {

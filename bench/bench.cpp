@@ -188,8 +188,8 @@ void BM_MinSnapPath(benchmark::State& state) {
     times.push_back(0.5 * i);
   }
   for (auto _ : state) benchmark::DoNotOptimize(ctrl::make_path(w, times, 4));
-  state.counters["s_per_waypoint"] =
-      benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["s_per_waypoint"] = benchmark::Counter(static_cast<double>(n) * static_cast<double>(state.iterations()),
+                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_LoadScene1000(benchmark::State& state) {

@@ -160,7 +160,8 @@ std::vector<SensorDesc> read_sensors(const YamlMap& m, const char* key, double p
     if (it == model_sensors.end()) {
       std::string known;
       for (const SensorDesc& d : model_sensors) known += (known.empty() ? "" : ", ") + d.name;
-      const std::string why = "the drone's model has no sensor '" + wanted + "' (" + (known.empty() ? "it has none" : "it has " + known) + ")";
+      const std::string why =
+          "the drone's model has no sensor '" + wanted + "' (" + (known.empty() ? "it has none" : "it has " + known) + ")";
       if (s) s->fail("from", why);
       m.fail_at(list[i], field, why);
     }
@@ -174,7 +175,8 @@ std::vector<SensorDesc> read_sensors(const YamlMap& m, const char* key, double p
       const std::string above = " Hz, above physics_hz (" + ctrl::format_number(physics_hz) + " Hz)";
       if (s && s->has("rate_hz")) s->fail("rate_hz", ctrl::format_number(d.rate_hz) + above);
       m.fail_at(list[i], field,
-                "the model's " + wanted + " samples at " + ctrl::format_number(d.rate_hz) + above + ": give {from: " + wanted + ", rate_hz: ...}");
+                "the model's " + wanted + " samples at " + ctrl::format_number(d.rate_hz) + above + ": give {from: " + wanted +
+                    ", rate_hz: ...}");
     }
     if (!names.insert(d.name).second) m.fail_at(list[i], field, "duplicate sensor name '" + d.name + "' on this drone");
     out.push_back(d);

@@ -43,7 +43,7 @@ class CameraInset {
 
   const OnboardCameras* cameras_;
   std::vector<SegmentationId> ids_;  ///< names for the segmentation's ids
-  unsigned texture_ = 0;  ///< GLuint
+  unsigned texture_ = 0;             ///< GLuint
   std::size_t camera_ = static_cast<std::size_t>(-1);
   Channel channel_ = Channel::rgb;
   // What the texture holds now.

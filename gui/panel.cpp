@@ -426,7 +426,8 @@ void Panel::sensors_section() {
     for (const CameraImage& c : inset_->cameras().images()) {
       if (c.drone != sel.front()) continue;
       any = true;
-      ImGui::Text("%s (camera %dx%d, %.0f Hz): frame %ld", c.desc->name.c_str(), c.desc->width, c.desc->height, c.desc->rate_hz, c.samples - 1);
+      ImGui::Text("%s (camera %dx%d, %.0f Hz): frame %ld", c.desc->name.c_str(), c.desc->width, c.desc->height, c.desc->rate_hz,
+                  c.samples - 1);
       if (!inset_->shown) {
         ImGui::SameLine();
         if (ImGui::SmallButton("show")) inset_->shown = true;

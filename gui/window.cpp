@@ -53,8 +53,8 @@ class FramePhases {
   }
   void print(int vertices, int indices) {
     if (!on_ || times_[kView].empty()) return;
-    static const char* names[kCount] = {"simulation (and onboard cameras)", "3D view (snapshot, render list, passes)", "panel built (ImGui, CPU)", "panel drawn (GL)",
-                                        "swap"};
+    static const char* names[kCount] = {"simulation (and onboard cameras)", "3D view (snapshot, render list, passes)",
+                                        "panel built (ImGui, CPU)", "panel drawn (GL)", "swap"};
     for (int p = 0; p < kCount; ++p) {
       std::sort(times_[p].begin(), times_[p].end());
       std::printf("frame phase: %-40s median %.2f ms\n", names[p], 1e3 * times_[p][times_[p].size() / 2]);

@@ -30,8 +30,10 @@ std::vector<SegmentationId> segmentation_ids(const Scene& scene) {
   std::vector<SegmentationId> out(2 + scene.obstacles.size() + scene.drones.size());
   out[0] = {"sky", "sky"};
   out[1] = {"ground", "ground"};
-  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) out.at(static_cast<std::size_t>(scene.obstacle_id(k))) = {"obstacle", scene.obstacles[k].name};
-  for (std::size_t i = 0; i < scene.drones.size(); ++i) out.at(static_cast<std::size_t>(scene.drone_id(i))) = {"drone", scene.drones[i].name};
+  for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
+    out.at(static_cast<std::size_t>(scene.obstacle_id(k))) = {"obstacle", scene.obstacles[k].name};
+  for (std::size_t i = 0; i < scene.drones.size(); ++i)
+    out.at(static_cast<std::size_t>(scene.drone_id(i))) = {"drone", scene.drones[i].name};
   return out;
 }
 

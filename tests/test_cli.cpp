@@ -53,9 +53,10 @@ TEST(Cli, BadSceneIsOneLineAndExitStatusTwoAndNoOutput) {
   const std::string scene = dir.write("bad.yaml", "name: bad\ndrones:\n  - {name: a, model: seed_quad, position: [0, 0, 1], mass: 3}\n");
   const Result r = run_cli("run " + scene + " --out " + dir.str() + "/out", dir.str());
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err, scene +
-                       ":3:54: drones[0].mass: unknown key (expected one of: angular_velocity, color, controller, "
-                       "ground_effect, model, name, orientation, position, rotor_speed, rpy, sensors, target, trajectory, velocity, yaw)\n");
+  EXPECT_EQ(r.err,
+            scene +
+                ":3:54: drones[0].mass: unknown key (expected one of: angular_velocity, color, controller, "
+                "ground_effect, model, name, orientation, position, rotor_speed, rpy, sensors, target, trajectory, velocity, yaw)\n");
   EXPECT_FALSE(std::filesystem::exists(dir.str() + "/out"));
 }
 
@@ -259,7 +260,8 @@ const std::string kSystem = "A: [[0, 1], [0, 0]]\nB: [[0], [1]]\nQ: [1, 1]\nR: [
 const std::string kAnalyze = "analyze {scene}";
 /// A recording of the default scene with these event lines (and an end line).
 std::string recording(const std::string& events, long end = 100, const std::string& scene = "default") {
-  return "{\"dronesim_recording\":1,\"scene\":\"" + scene + "\",\"seed\":0}\n" + events + "{\"kind\":\"end\",\"tick\":" + std::to_string(end) + "}\n";
+  return "{\"dronesim_recording\":1,\"scene\":\"" + scene + "\",\"seed\":0}\n" + events +
+         "{\"kind\":\"end\",\"tick\":" + std::to_string(end) + "}\n";
 }
 const std::string kReplay = "run {scene} --out {out} --replay {dir}/r.jsonl";
 
@@ -304,11 +306,14 @@ INSTANTIATE_TEST_SUITE_P(
                 "", "the scene's paths have more than 100000 waypoints in all"},
         Hostile{"MillionDroneGroup", "name: g\nduration: 1\ngroups:\n  - {name: g, count: 1000000, model: seed_quad, layout: grid}\n", "",
                 "groups[0].count: more than 100000 drones in the scene"},
-        Hostile{"TooManyEvents", kGood + "events:\n" + [] {
-          std::string e;
-          for (int i = 0; i <= 100000; ++i) e += "  - {t: 1, click: [1, 1]}\n";
-          return e;
-        }(), "", "events: more than 100000 events"},
+        Hostile{"TooManyEvents",
+                kGood + "events:\n" +
+                    [] {
+                      std::string e;
+                      for (int i = 0; i <= 100000; ++i) e += "  - {t: 1, click: [1, 1]}\n";
+                      return e;
+                    }(),
+                "", "events: more than 100000 events"},
         // Silently wrong values: every float-to-integer conversion is range-checked.
         Hostile{"EventAtHugeTime", kGood + "events:\n  - {t: 1e300, drone: d0, target: [0, 0, 2]}\n", "",
                 "events[0].t: later than the limit"},
@@ -420,10 +425,12 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"BoolGivenAsString", good_drone("ground_effect: \"yes\""), "", "ground_effect: expected true or false"},
         Hostile{"BoolGivenAsYaml11Word", good_drone("ground_effect: yes"), "", "ground_effect: expected true or false"},
         Hostile{"ReactionTorqueLongerThanTheArm", kUsesModel, "", "c_d: c_d / c_f = 100000 m", seed_quad_with("c_d: 1.0e-6", "c_d: 1.0")},
-        Hostile{"PropellerWiderThanTheArm", kUsesModel, "", "prop_radius: larger than the arm", seed_quad_with("prop_radius: 0.1 ", "prop_radius: 100 ")},
-        Hostile{"DownwashOfZeroWidth",
-                "name: h\nworld: {downwash: {coefficients: [2267.18, 0, 0]}}\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n", "",
-                "coefficients: k2 and k3 both 0"},
+        Hostile{"PropellerWiderThanTheArm", kUsesModel, "", "prop_radius: larger than the arm",
+                seed_quad_with("prop_radius: 0.1 ", "prop_radius: 100 ")},
+        Hostile{
+            "DownwashOfZeroWidth",
+            "name: h\nworld: {downwash: {coefficients: [2267.18, 0, 0]}}\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1]}\n",
+            "", "coefficients: k2 and k3 both 0"},
         Hostile{"CircleOfATerametre", good_drone("trajectory: {type: circle, radius: 1e12, period: 5}"), "", "radius: more than 1e6 m"},
         Hostile{"HoldATerametreAway", good_drone("trajectory: {type: hold, position: [1e12, 0, 1]}"), "", "position: farther than 1e6 m"},
         Hostile{"PathWaypointFarAway", good_drone("trajectory: {type: path, waypoints: [[0, 0, 1], [1e9, 0, 1]], times: [0, 2]}"), "",
@@ -436,12 +443,29 @@ INSTANTIATE_TEST_SUITE_P(
                 "", "altitude: puts a slot below the ground"},
         // Replays (reliability II, class 3): ticks that go backwards or below zero, another
         // scene's recording, an end past the tick limit or over the run budget.
-        Hostile{"ReplayTicksGoBackwards", "", "", "tick: earlier than the event before it", {}, kReplay,
+        Hostile{"ReplayTicksGoBackwards",
+                "",
+                "",
+                "tick: earlier than the event before it",
+                {},
+                kReplay,
                 recording("{\"tick\":50,\"kind\":\"key\",\"key\":\"space\"}\n{\"tick\":10,\"kind\":\"key\",\"key\":\"space\"}\n")},
-        Hostile{"ReplayNegativeTick", "", "", "tick: negative", {}, kReplay, recording("{\"tick\":-5,\"kind\":\"key\",\"key\":\"space\"}\n")},
-        Hostile{"ReplayOfAnotherScene", "", "", "scene: recorded on scene 'some_other_scene', not 'default'", {}, kReplay,
+        Hostile{
+            "ReplayNegativeTick", "", "", "tick: negative", {}, kReplay, recording("{\"tick\":-5,\"kind\":\"key\",\"key\":\"space\"}\n")},
+        Hostile{"ReplayOfAnotherScene",
+                "",
+                "",
+                "scene: recorded on scene 'some_other_scene', not 'default'",
+                {},
+                kReplay,
                 recording("", 100, "some_other_scene")},
-        Hostile{"ReplayEndPastTheTickLimit", "", "", "tick: past the limit of 1e12 physics ticks", {}, kReplay, recording("", 1000000000000000000L)},
+        Hostile{"ReplayEndPastTheTickLimit",
+                "",
+                "",
+                "tick: past the limit of 1e12 physics ticks",
+                {},
+                kReplay,
+                recording("", 1000000000000000000L)},
         Hostile{"ReplayEndOverTheBudget", "", "", "--max-work", {}, kReplay, recording("", 100000000000L)},
         Hostile{"GuiSpeedOutOfRange", "", "", "--speed: must be between 0.1 and 10", {}, "gui {scene} --speed 50"},
         Hostile{"GuiRenderScaleOutOfRange", "", "", "--render-scale: must be between 0.25 and 1", {}, "gui {scene} --render-scale 2"},

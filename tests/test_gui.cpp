@@ -367,8 +367,8 @@ TEST(Window, APressAsTheCursorArrivesOverTheInsetIsTheInsetsNotTheViews) {
   ASSERT_TRUE(on_path("xdotool")) << "xdotool is missing (tools/setup.sh installs it)";
   test::TempDir dir("inset_click");
   const std::string rec = dir.str() + "/session.jsonl";
-  const std::string cmd = "timeout 300 xvfb-run -a -n 99 -s '-screen 0 1280x800x24' " + test::source_path("tests/gui_inset_click.sh") + " " +
-                          DRONESIM_BINARY + " " + test::source_path("scenes/fpv.yaml") + " " + rec + " " + dir.str() + "/live > " +
+  const std::string cmd = "timeout 300 xvfb-run -a -n 99 -s '-screen 0 1280x800x24' " + test::source_path("tests/gui_inset_click.sh") +
+                          " " + DRONESIM_BINARY + " " + test::source_path("scenes/fpv.yaml") + " " + rec + " " + dir.str() + "/live > " +
                           dir.str() + "/log.txt 2>&1";
   ASSERT_EQ(shell(cmd), 0) << test::read_file(dir.str() + "/log.txt");
   const std::string recording = test::read_file(rec);

@@ -404,17 +404,20 @@ drones:
   EXPECT_EQ(slow.drones[0].sensors[0].rate_hz, 200.0);
   EXPECT_NEAR(slow.drones[0].sensors[0].accel_noise_density, accel, 1e-3 * accel);
   const std::string slow_bare = refusal(
-      "world: {physics_hz: 200}\ndrones:\n  - {name: d, model: crazyflie, position: [0, 0, 1], controller: {type: external, input: rotors}, "
+      "world: {physics_hz: 200}\ndrones:\n  - {name: d, model: crazyflie, position: [0, 0, 1], controller: {type: external, input: "
+      "rotors}, "
       "sensors: [imu]}\n");
   EXPECT_NE(slow_bare.find("test.yaml:3:"), std::string::npos) << slow_bare;
-  EXPECT_NE(slow_bare.find("drones[0].sensors[0]: the model's imu samples at 500 Hz, above physics_hz (200 Hz): give {from: imu, rate_hz: ...}"),
-            std::string::npos)
+  EXPECT_NE(
+      slow_bare.find("drones[0].sensors[0]: the model's imu samples at 500 Hz, above physics_hz (200 Hz): give {from: imu, rate_hz: ...}"),
+      std::string::npos)
       << slow_bare;
   const std::string none = refusal("drones:\n  - {name: d, model: seed_quad, position: [0, 0, 1], sensors: [imu]}\n");
   EXPECT_NE(none.find("drones[0].sensors[0]: the drone's model has no sensor 'imu' (it has none)"), std::string::npos) << none;
   const std::string other = refusal("drones:\n  - {name: d, model: crazyflie, position: [0, 0, 1], sensors: [{from: lidar}]}\n");
   EXPECT_NE(other.find("drones[0].sensors[0].from: the drone's model has no sensor 'lidar' (it has imu)"), std::string::npos) << other;
-  const std::string extra = refusal("drones:\n  - {name: d, model: crazyflie, position: [0, 0, 1], sensors: [{from: imu, size: [3, 3]}]}\n");
+  const std::string extra =
+      refusal("drones:\n  - {name: d, model: crazyflie, position: [0, 0, 1], sensors: [{from: imu, size: [3, 3]}]}\n");
   EXPECT_NE(extra.find("drones[0].sensors[0].size"), std::string::npos) << extra;
 }
 

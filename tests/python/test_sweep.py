@@ -238,16 +238,21 @@ def test_hosts_go_to_gnu_parallel_as_its_sshloginfile(tmp_path):
     assert [row["status"] for row in read_csv(out / "sweep.csv")] == ["ok"] * 3
 
 
+def sweep_on_hosts(tmp_path, hosts_text):
+    """A two-seed sweep into tmp_path/sweep over a hosts file of this text: (result, hosts, out)."""
+    hosts = tmp_path / "hosts.txt"
+    hosts.write_text(hosts_text)
+    out = tmp_path / "sweep"
+    return dronesim("sweep", SCENE, "--seeds", "1..2", "--out", str(out), "--hosts", str(hosts)), hosts, out
+
+
 @pytest.mark.parametrize("text,says", [
     ("@@@ !!!\n", "hosts.txt:1:1: hosts: not an ssh login ([N/][user@]host, or ':' for this machine): '@@@ !!!'"),
     ("# only a comment\n\n", "hosts.txt:1:1: hosts: no ssh login in the file"),
     ("good.example\n  bad host; rm -rf /\n", "hosts.txt:2:3: hosts: not an ssh login"),
 ])
 def test_a_bad_hosts_file_is_one_line_before_anything_is_written(tmp_path, text, says):
-    hosts = tmp_path / "hosts.txt"
-    hosts.write_text(text)
-    out = tmp_path / "sweep"
-    r = dronesim("sweep", SCENE, "--seeds", "1..2", "--out", str(out), "--hosts", str(hosts))
+    r, hosts, out = sweep_on_hosts(tmp_path, text)
     assert r.returncode == 2, r.stderr
     assert r.stderr.count("\n") == 1 and says in r.stderr, r.stderr
     assert not out.exists() and list(tmp_path.iterdir()) == [hosts]
@@ -262,10 +267,7 @@ def test_a_missing_hosts_file_is_one_line(tmp_path):
 
 def test_a_host_that_cannot_be_reached_leaves_nothing_behind(tmp_path):
     # A port nobody listens on: ssh is refused at once (or is missing: GNU parallel fails too).
-    hosts = tmp_path / "hosts.txt"
-    hosts.write_text("ssh -p 1 -o BatchMode=yes 127.0.0.1\n")
-    out = tmp_path / "sweep"
-    r = dronesim("sweep", SCENE, "--seeds", "1..2", "--out", str(out), "--hosts", str(hosts))
+    r, _, out = sweep_on_hosts(tmp_path, "ssh -p 1 -o BatchMode=yes 127.0.0.1\n")
     assert r.returncode == 1, r.stderr
     assert "dronesim: error: sweep: no run finished" in r.stderr and "removed" in r.stderr, r.stderr
     assert not out.exists()
