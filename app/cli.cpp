@@ -100,6 +100,7 @@ Commands declare(CLI::App& app, Invocation& inv, Raw& raw) {
   run->add_option("--video", r.video, "write an MP4 video through ffmpeg");
   run->add_option("--replay", r.replay, "replay the input recorded by `dronesim gui --record FILE`");
   run->add_flag("--gui-overlay", r.gui_overlay, "draw the GUI panel into the frames");
+  run->add_flag("--no-plots", r.no_plots, "do not draw DIR/plots.png (position against reference, attitude error, thrust, rotor speeds)");
   run->add_flag("--sensors", r.sensors, "save every onboard camera's images into DIR/cameras (not only those with save: true)");
   run->add_option("--max-work", raw.max_work, "refuse runs over this many drone-ticks (default 1e10)");
   run->add_option("--max-memory", raw.max_memory, "refuse runs needing more bytes of memory (default 4 GiB)");

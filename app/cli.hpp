@@ -24,6 +24,7 @@ struct RunArgs {
   int width = 640, height = 480;
   bool gui_overlay = false;
   bool sensors = false;  ///< --sensors: save every onboard camera's images
+  bool no_plots = false;  ///< --no-plots: no DIR/plots.png
   std::string replay;
   RunBudget budget;
 };

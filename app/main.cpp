@@ -58,6 +58,7 @@ int run_command(const dronesim::cli::Invocation& inv) {
   opt.duration = args.duration;
   opt.seed = args.seed;
   opt.out_dir = args.out_dir.empty() ? "out/" + scene.name : args.out_dir;
+  opt.plots = !args.no_plots;
   opt.progress = isatty(STDERR_FILENO) != 0;
   long end_tick = -1;
   std::vector<dronesim::InputEvent> recorded;

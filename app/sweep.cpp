@@ -24,6 +24,7 @@
 #include "config/overrides.hpp"
 #include "config/yaml_map.hpp"
 #include "engine/scene.hpp"
+#include "engine/plots.hpp"
 #include "engine/telemetry.hpp"  // write_file_atomically
 
 namespace dronesim::sweep {
@@ -591,16 +592,6 @@ double metric_value(const nlohmann::json& summary, const std::string& metric) {
   return worst;
 }
 
-/// Double-quoted for gnuplot (which reads backslash escapes in "...").
-std::string gp_string(const std::string& s) {
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
-}
-
 /// DIR/sweep.gp and its data, then sweep.png through gnuplot; returns "" or why it was not drawn.
 std::string plot(const fs::path& dir, const nlohmann::json& meta, const std::vector<Row>& rows, const std::string& metric) {
   const std::vector<std::string> keys = meta["keys"].get<std::vector<std::string>>();
@@ -650,15 +641,15 @@ std::string plot(const fs::path& dir, const nlohmann::json& meta, const std::vec
   std::string gp = "# Draws sweep.png from sweep_plot.dat (x, mean, min, max per block): `gnuplot sweep.gp` here.\n";
   gp += "set terminal pngcairo size 960,600 font \",11\"\nset output 'sweep.png'\n";
   gp += "set title " +
-        gp_string(fs::path(meta.value("scene", "")).filename().string() + ": " + metric +
+        gnuplot_string(fs::path(meta.value("scene", "")).filename().string() + ": " + metric +
                   (metric.find('.') == std::string::npos ? " (worst drone)" : "") + (seeds ? ", mean over seeds, band min to max" : "")) +
         " noenhanced\n";
-  gp += "set xlabel " + gp_string(keys.empty() ? std::string("seed") : keys[0]) + " noenhanced\n";
-  gp += "set ylabel " + gp_string(metric) + " noenhanced\nset grid\nset key below noenhanced\n";
+  gp += "set xlabel " + gnuplot_string(keys.empty() ? std::string("seed") : keys[0]) + " noenhanced\n";
+  gp += "set ylabel " + gnuplot_string(metric) + " noenhanced\nset grid\nset key below noenhanced\n";
   gp += "set offsets graph 0.05, graph 0.05, graph 0.05, graph 0.05\n";
   if (!numeric) {
     gp += "set xtics (";
-    for (std::size_t xi = 0; xi < xs.size(); ++xi) gp += (xi ? ", " : "") + gp_string(xs[xi]) + " " + std::to_string(xi);
+    for (std::size_t xi = 0; xi < xs.size(); ++xi) gp += (xi ? ", " : "") + gnuplot_string(xs[xi]) + " " + std::to_string(xi);
     gp += ") rotate by -20\n";
   }
   std::string bands, curves;
@@ -669,29 +660,12 @@ std::string plot(const fs::path& dir, const nlohmann::json& meta, const std::vec
                " notitle, ";
     }
     curves += (li ? ", " : "") + std::string("'sweep_plot.dat' index ") + idx + " using 1:2 with linespoints lw 2 pt 7 lc " + lc +
-              " title " + gp_string(lines[li].empty() ? metric : lines[li]);
+              " title " + gnuplot_string(lines[li].empty() ? metric : lines[li]);
   }
   gp += "plot " + bands + curves + "\n";
   write_file_atomically((dir / "sweep.gp").string(), gp);
 
-  const std::string gnuplot = find_on_path("gnuplot");
-  if (gnuplot.empty()) return "gnuplot is not installed (Debian: apt install gnuplot-nox)";
-  const pid_t pid = fork();
-  if (pid < 0) return "gnuplot could not be started";
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(127);
-    // Its warnings (e.g. an empty range when every value is equal) go to a log, not the terminal.
-    const int log = open("logs/gnuplot.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (log >= 0) {
-      dup2(log, STDOUT_FILENO);
-      dup2(log, STDERR_FILENO);
-    }
-    execl(gnuplot.c_str(), "gnuplot", "sweep.gp", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  int wstatus = 0;
-  waitpid(pid, &wstatus, 0);
-  return WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0 ? "" : "gnuplot failed (logs/gnuplot.txt)";
+  return run_gnuplot(dir.string(), "sweep.gp", "logs/gnuplot.txt");
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ add_library(dronesim_engine
   analyze.cpp
   ziegler_nichols.cpp
   mesh.cpp
+  plots.cpp
   obstacles.cpp
   dryden.cpp
   sensors.cpp

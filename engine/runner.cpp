@@ -70,6 +70,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   SessionOptions so;
   so.seed = options.seed;
   so.out_dir = options.out_dir;
+  so.plots = options.plots;
   Session session(scene, so);
   if (options.on_start) options.on_start(session);
   if (options.frames) session.add_frame_sink(options.frames, options.fps);
@@ -94,7 +95,14 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     }
   }
   if (options.progress) std::fputc('\n', stderr);
-  return session.finish(stopped);
+  RunSummary summary = session.finish(stopped);
+  // What the world refused or noted on the way (a controller kept, plots not drawn): said, not
+  // silent, but a few lines however many there were.
+  const std::vector<std::string>& notes = session.messages();
+  constexpr std::size_t kShown = 5;
+  for (std::size_t i = 0; i < notes.size() && i < kShown; ++i) std::fprintf(stderr, "dronesim: %s\n", notes[i].c_str());
+  if (notes.size() > kShown) std::fprintf(stderr, "dronesim: ... and %zu more notes like these\n", notes.size() - kShown);
+  return summary;
 }
 
 }  // namespace dronesim

@@ -16,6 +16,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;  ///< overrides the scene's
   std::string out_dir;                ///< where telemetry.csv and summary.json go ("" = none)
   bool progress = false;              ///< progress bar on stderr
+  bool plots = true;                  ///< with out_dir: plots.png (--no-plots turns it off)
   FrameSink* frames = nullptr;        ///< rendered frames, if any
   double fps = 30.0;                  ///< frame rate for `frames`, Hz
   /// Called once the session exists, before the first tick: attach scripted input, replays, overlays.

@@ -7,6 +7,7 @@
 namespace dronesim {
 
 void SeparationTracker::consider(double t, std::size_t i, std::size_t j, double d) {
+  last_ = std::min(last_, d);
   // Strictly smaller: the first time a minimum is reached is the one reported.
   if (d < min_) {
     min_ = d;
@@ -18,6 +19,7 @@ void SeparationTracker::consider(double t, std::size_t i, std::size_t j, double 
 
 void SeparationTracker::add(double t, const std::vector<Eigen::Vector3d>& p, const std::vector<bool>& active) {
   const std::size_t n = p.size();
+  last_ = std::numeric_limits<double>::infinity();
   if (n <= kBruteForce) {
     for (std::size_t i = 0; i < n; ++i) {
       if (!active[i]) continue;

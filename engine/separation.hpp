@@ -25,12 +25,15 @@ class SeparationTracker {
   std::size_t a() const { return a_; }
   std::size_t b() const { return b_; }
   double time() const { return t_; }
+  /// The closest pair at the last add (infinity when none was within reach of the search).
+  double last() const { return last_; }
 
  private:
   void consider(double t, std::size_t i, std::size_t j, double d);
   double min_ = std::numeric_limits<double>::infinity();
   std::size_t a_ = 0, b_ = 0;
   double t_ = 0.0;
+  double last_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace dronesim

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <cmath>
 #include <filesystem>
@@ -40,7 +41,7 @@ DroneSummary summarise(const DroneRuntime& d, const ctrl::MetricsAccumulator& m)
 
 namespace {
 /// The files a run puts in its --out folder (the sensors' and cameras' folders are replaced whole).
-const std::vector<std::string> kOutputFiles = {"telemetry.csv", "summary.json", "ranges.csv", "imu.csv"};
+const std::vector<std::string> kOutputFiles = {"telemetry.csv", "summary.json", "ranges.csv", "imu.csv", "plots.png"};
 }  // namespace
 
 Session::Session(const Scene& scene, const SessionOptions& options)
@@ -111,6 +112,7 @@ void Session::apply(const Command& command) {
           w.reset();
           for (ctrl::MetricsAccumulator& m : metrics_) m = ctrl::MetricsAccumulator{};
           separation_ = SeparationTracker{};
+          plots_.clear();
           if (sensors_) {
             sensors_->restart(w);
             sensors_->sample(w);
@@ -169,6 +171,28 @@ void Session::log() {
     metrics_[i].add(t, log_positions_[i], d.setpoint.p_W, d.position_at_change);
   }
   separation_.add(t, log_positions_, log_active_);
+  plots_.add(w, separation_.last());
+}
+
+std::string Session::write_plots(const std::string& path) const {
+  namespace fs = std::filesystem;
+  const fs::path target = fs::absolute(path);
+  const std::string dir = target.parent_path().string();
+  const std::string png = target.filename().string() + ".tmp";
+  const std::string script = "." + target.filename().string() + ".gp.tmp";
+  try {
+    write_file_atomically(dir + "/" + script,
+                          plots_.script(*world_, scene_->name + ": " + std::to_string(world_->size()) + " drone" +
+                                                     (world_->size() == 1 ? "" : "s") + ", seed " + std::to_string(seed_),
+                                                 png));
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  std::string why = run_gnuplot(dir, script, "");
+  std::remove((dir + "/" + script).c_str());
+  if (why.empty() && std::rename((dir + "/" + png).c_str(), target.c_str()) != 0) why = std::string("cannot write ") + path + ": " + std::strerror(errno);
+  if (!why.empty()) std::remove((dir + "/" + png).c_str());
+  return why;
 }
 
 void Session::frames() {
@@ -230,11 +254,22 @@ RunSummary Session::finish(bool interrupted) {
       throw;
     }
     telemetry_.reset();
+    const std::string plots_path = options_.out_dir + "/plots.png";
+    if (options_.plots) {
+      const std::string why = write_plots(plots_path);
+      if (!why.empty()) {
+        messages_.push_back("plots.png not drawn: " + why);
+        std::remove(plots_path.c_str());  // not an earlier run's in its place
+      }
+    } else {
+      std::remove(plots_path.c_str());  // an earlier run's: the folder describes this one
+    }
     if (std::rename(summary_tmp.c_str(), summary_path.c_str()) != 0) {
       // Neither, then: the telemetry just put in place goes too.
       const std::string why = std::strerror(errno);
       std::remove(summary_tmp.c_str());
       std::remove((options_.out_dir + "/telemetry.csv").c_str());
+      std::remove(plots_path.c_str());
       throw std::runtime_error("cannot write " + summary_path + ": " + why);
     }
   }

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "controllers/metrics.hpp"
+#include "engine/plots.hpp"
 #include "engine/separation.hpp"
 #include "engine/sensors.hpp"
 #include "engine/scene.hpp"
@@ -99,6 +100,7 @@ class TickObserver {
 struct SessionOptions {
   std::optional<std::uint64_t> seed;  ///< overrides the scene's
   std::string out_dir;                ///< where telemetry.csv and summary.json go ("" = none)
+  bool plots = true;                  ///< with out_dir: plots.png too (engine/plots.hpp)
 };
 
 struct DroneSummary {
@@ -186,6 +188,9 @@ class Session {
   const SensorSystem* sensors() const { return sensors_.get(); }
   /// Messages from commands the world refused (e.g. an LQR design with no solution), oldest first.
   const std::vector<std::string>& messages() const { return messages_; }
+  /// Draws the run so far (engine/plots.hpp) into `path` (through path + ".tmp", renamed);
+  /// returns "" or why nothing was drawn.
+  std::string write_plots(const std::string& path) const;
 
   /// Wall-clock seconds since the session began.
   double wall_seconds() const;
@@ -208,6 +213,7 @@ class Session {
   std::unique_ptr<SensorSystem> sensors_;
   std::vector<ctrl::MetricsAccumulator> metrics_;
   SeparationTracker separation_;
+  PlotRecorder plots_;
   std::vector<Eigen::Vector3d> log_positions_;  ///< log()'s scratch, kept to spare an allocation per sample
   std::vector<bool> log_active_;
   std::vector<Command> pending_;

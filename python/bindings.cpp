@@ -506,7 +506,13 @@ class Simulation {
 
   std::string summary_json() const { return to_json(session_->summary()).dump(); }
 
-  /// Ends the run: with out_dir, telemetry.csv and summary.json are committed.
+  /// The run so far drawn into `path` (a PNG, engine/plots.hpp), the plots.png of `dronesim run`.
+  void plot(const std::string& path) const {
+    const std::string why = session_->write_plots(path);
+    if (!why.empty()) throw std::runtime_error("plot: " + why);
+  }
+
+  /// Ends the run: with out_dir, telemetry.csv, summary.json and plots.png are committed.
   std::string close() {
     if (!closed_) {
       final_summary_ = to_json(session_->finish(false)).dump();
@@ -678,6 +684,7 @@ PYBIND11_MODULE(_core, m) {
       .def("move_obstacle", &Simulation::move_obstacle, py::arg("obstacle"), py::arg("position"), py::arg("rpy") = py::none())
       .def("remove_obstacle", &Simulation::remove_obstacle, py::arg("obstacle"))
       .def("close", &Simulation::close)
+      .def("plot", &Simulation::plot, py::arg("path"))
       .def("render", &Simulation::render, py::arg("width"), py::arg("height"), py::arg("camera") = py::none(), py::arg("depth") = false,
            py::arg("segmentation") = false)
       .def_property_readonly("messages", &Simulation::messages);

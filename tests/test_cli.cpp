@@ -581,3 +581,27 @@ TEST(Cli, EveryDroneCrashingAtOnceStillGivesCompleteFiles) {
   const std::string csv = dronesim::test::read_file(dir.str() + "/o/telemetry.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 301);
 }
+
+TEST(Cli, RunDrawsPlotsUnlessToldNotToAndSaysWhenItCannot) {
+  dronesim::test::TempDir dir("cli_plots");
+  const std::string scene = dronesim::test::source_path("scenes/default.yaml");
+  const std::string out = dir.str() + "/out";
+  Result r = run_cli("run " + scene + " --duration 1 --out " + out, dir.str());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string png = dronesim::test::read_file(out + "/plots.png");
+  EXPECT_GT(png.size(), 10000u);
+  EXPECT_EQ(png.compare(0, 8, "\x89PNG\r\n\x1a\n"), 0);
+  EXPECT_FALSE(std::filesystem::exists(out + "/plots.png.tmp"));
+  // --no-plots: none, and the earlier run's is gone (the folder describes this run).
+  r = run_cli("run " + scene + " --duration 1 --no-plots --out " + out, dir.str());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/plots.png"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/summary.json"));
+  // No gnuplot on PATH: the run still succeeds, and says why there is no plot.
+  const std::string cmd = "env PATH=/nonexistent " + std::string(DRONESIM_BINARY) + " run " + scene + " --duration 1 --out " + out +
+                          " >/dev/null 2>" + dir.str() + "/err.txt";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 0);
+  EXPECT_NE(dronesim::test::read_file(dir.str() + "/err.txt").find("plots.png not drawn: gnuplot is not installed"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out + "/plots.png"));
+}

@@ -36,7 +36,7 @@ class Simulation(_core.Simulation):
         `dronesim sweep --set` does: "world.wind.velocity", "drones[cf].controller.gains.kp",
         "drones[0].position", "drones[*].controller.type".
     out_dir: also write telemetry.csv and summary.json there (committed by close()), the same
-        bytes `dronesim run` writes for the same scene, seed and ticks.
+        bytes `dronesim run` writes for the same scene, seed and ticks, and plots.png.
     text: the scene as YAML text instead of a file.
 
     Stepping (step, run_until) releases the GIL. Commands (targets, gains, pushes, rotor
@@ -58,8 +58,14 @@ class Simulation(_core.Simulation):
         return _json.loads(self.summary_json())
 
     def close(self):
-        """Ends the run; with out_dir, commits telemetry.csv and summary.json. Returns the summary."""
+        """Ends the run; with out_dir, commits telemetry.csv, summary.json and plots.png. Returns the summary."""
         return _json.loads(super().close())
+
+    def plot(self, path):
+        """Draws the run so far into the PNG `path`: `dronesim run`'s plots.png (position against
+        reference per axis, attitude error, thrust, rotor speeds; the swarm's aggregates past 8
+        drones), through gnuplot. RuntimeError when it cannot be drawn (gnuplot missing)."""
+        super().plot(str(path))
 
     def render(self, size=(640, 480), camera=None, depth=False, segmentation=False):
         """An (h, w, 3) uint8 image of the world (EGL, off-screen): the scene's camera, or

@@ -45,6 +45,21 @@ def test_stepping_from_python_writes_the_telemetry_of_dronesim_run(tmp_path):
     ref = json.loads((tmp_path / "cli" / "summary.json").read_text())
     for key in ("final_error_m", "rms_error_m", "max_error_m", "overshoot_pct"):
         assert summary["drones"][0][key] == ref["drones"][0][key]
+    # The same run, the same plots, byte for byte.
+    assert (tmp_path / "py" / "plots.png").read_bytes() == (tmp_path / "cli" / "plots.png").read_bytes()
+
+
+def test_plot_draws_the_run_so_far(tmp_path):
+    sim = dronesim.Simulation(SCENES / "pid_step.yaml")
+    sim.run_until(2.0)
+    sim.plot(tmp_path / "a.png")
+    first = (tmp_path / "a.png").read_bytes()
+    assert first[:8] == b"\x89PNG\r\n\x1a\n" and len(first) > 10000
+    sim.run_until(4.0)
+    sim.plot(tmp_path / "b.png")
+    assert (tmp_path / "b.png").read_bytes() != first  # longer run, other curves
+    with pytest.raises(RuntimeError, match="plot: "):
+        sim.plot(tmp_path / "no" / "such" / "c.png")
 
 
 # scenes/default.yaml without its scripted events: two drones hovering at their starts.
