@@ -123,7 +123,7 @@ int run_command(const dronesim::cli::Invocation& inv) {
 
 /// A model name (seed_quad) or a path to a model or system file.
 std::string resolve_analysis_input(const std::string& what) {
-  if (what.find('/') != std::string::npos || what.ends_with(".yaml")) return what;
+  if (what.find('/') != std::string::npos || what.ends_with(".yaml") || what.ends_with(".urdf")) return what;
   const std::string model = dronesim::find_model_file(what, "./scene.yaml");
   return model.empty() ? what : model;
 }

@@ -5,6 +5,7 @@
 
 #include "config/controller_config.hpp"
 #include "config/yaml_map.hpp"
+#include "drones/urdf.hpp"
 
 namespace dronesim {
 
@@ -30,29 +31,71 @@ ctrl::VehicleParams QuadrotorModel::vehicle(double gravity) const {
   return v;
 }
 
-QuadrotorModel load_model(const std::string& path) {
-  const YAML::Node root = load_yaml_file(path);
-  const YamlMap m(root, path, "");
-  QuadrotorModel q;
-  q.file = path;
-  q.name = m.string("name", std::filesystem::path(path).stem().string());
-  (void)m.has("source");  // where the numbers come from: for people, not read
+void check_model(const QuadrotorModel& q, const ModelFail& fail) {
   // Plausibility bounds (scenes/README.md): far outside them a value cannot be meant.
-  q.mass = m.positive("mass");
-  if (q.mass < 1e-3 || q.mass > 1e3) m.fail("mass", "must be between 1 g and 1000 kg");
-  q.inertia = m.vec3("inertia");
-  if ((q.inertia.array() <= 0.0).any()) m.fail("inertia", "principal moments must be positive");
+  if (q.mass < 1e-3 || q.mass > 1e3) fail("mass", "must be between 1 g and 1000 kg");
+  if ((q.inertia.array() <= 0.0).any()) fail("inertia", "principal moments must be positive");
   if ((q.inertia.array() < 1e-9).any() || (q.inertia.array() > 1e3).any()) {
-    m.fail("inertia", "principal moments must be between 1e-9 and 1e3 kg*m^2");
+    fail("inertia", "principal moments must be between 1e-9 and 1e3 kg*m^2");
   }
   // A rigid body has Ixx + Iyy >= Izz (and cyclic); a flat body is the equality, hence the
   // rounding allowance only.
   const Eigen::Vector3d& I = q.inertia;
   const double slack = 1.0 + 1e-9;
   if (slack * (I.x() + I.y()) < I.z() || slack * (I.y() + I.z()) < I.x() || slack * (I.x() + I.z()) < I.y()) {
-    m.fail("inertia", "violates the triangle inequality of a rigid body (Ixx + Iyy >= Izz, and cyclic)");
+    fail("inertia", "violates the triangle inequality of a rigid body (Ixx + Iyy >= Izz, and cyclic)");
   }
+  if (!(q.c_f > 0.0)) fail("c_f", "must be positive");
+  if (!(q.c_d > 0.0)) fail("c_d", "must be positive");
+  if (!(q.motor_tau >= 0.0)) fail("motor_tau", "must not be negative");
+  if (q.w_max > 1e5) fail("w_max", "must be at most 1e5 rad/s (about 950 000 rpm)");
+  if (!(q.w_max > q.w_min)) fail("w_max", "must exceed w_min");
+  // Against standard gravity here; a scene checks its own world.gravity again.
+  if (q.max_thrust() <= q.mass * ctrl::kDefaultGravity) fail("w_max", "the rotors cannot lift the vehicle at full speed");
+  {
+    // Relative, not absolute: Fbar's rows in their natural units (thrust per c_f, roll and pitch
+    // per c_f times the mean arm, yaw per c_d), then the condition number. Rotors at y = +-1e-9 m
+    // pass a determinant test but leave roll all but uncontrollable.
+    Eigen::Matrix4d F = q.mixer().matrix();
+    const double arm = std::max(q.arm_length(), 1e-12);
+    F.row(0) /= q.c_f;
+    F.row(1) /= q.c_f * arm;
+    F.row(2) /= q.c_f * arm;
+    F.row(3) /= q.c_d;
+    const Eigen::JacobiSVD<Eigen::Matrix4d> svd(F);
+    const Eigen::Vector4d sv = svd.singularValues();
+    if (!(sv[3] > 1e-6 * sv[0])) {
+      fail("rotors", "rotor layout gives a singular or nearly singular mixer (no independent control of thrust and torques)");
+    }
+  }
+  if ((q.drag_linear.array() < 0.0).any()) fail("drag", "linear drag must not be negative");
+  if ((q.drag_rotor.array() < 0.0).any()) fail("drag", "rotor drag must not be negative");
+  if ((q.collision_half_extents.array() <= 0.0).any()) fail("collision", "half_extents must be positive");
+  // Plausibility against the airframe: a rotor's reaction torque per thrust (c_d / c_f, a length)
+  // is a few hundredths of a metre on real propellers, and a propeller fits its arm.
+  if (q.c_d / q.c_f > q.arm_length()) {
+    fail("c_d", "c_d / c_f = " + ctrl::format_number(q.c_d / q.c_f) + " m, the reaction torque per thrust, exceeds the arm (" +
+                    ctrl::format_number(q.arm_length()) + " m): not a propeller");
+  }
+  if (!(q.prop_radius > 0.0)) fail("prop_radius", "must be positive");
+  if (q.prop_radius > q.arm_length()) {
+    fail("prop_radius", "larger than the arm (" + ctrl::format_number(q.arm_length()) + " m): the propellers would overlap the hub");
+  }
+  if (q.rotor_inertia > 0.1 * q.inertia.minCoeff()) {
+    fail("rotor_inertia", "more than a tenth of the airframe's smallest moment of inertia: not a rotor");
+  }
+}
 
+QuadrotorModel load_model(const std::string& path) {
+  if (path.ends_with(".urdf") || path.ends_with(".URDF")) return load_urdf_model(path);
+  const YAML::Node root = load_yaml_file(path);
+  const YamlMap m(root, path, "");
+  QuadrotorModel q;
+  q.file = path;
+  q.name = m.string("name", std::filesystem::path(path).stem().string());
+  (void)m.has("source");  // where the numbers come from: for people, not read
+  q.mass = m.positive("mass");
+  q.inertia = m.vec3("inertia");
   const YAML::Node rotors = m.get("rotors");
   if (!rotors) m.fail("rotors", "required field is missing");
   if (!rotors.IsSequence() || rotors.size() != 4) m.fail_at(rotors, "rotors", "expected a list of 4 rotors");
@@ -69,26 +112,6 @@ QuadrotorModel load_model(const std::string& path) {
   q.motor_tau = m.non_negative("motor_tau");
   q.w_min = m.non_negative("w_min", 0.0);
   q.w_max = m.positive("w_max");
-  if (q.w_max > 1e5) m.fail("w_max", "must be at most 1e5 rad/s (about 950 000 rpm)");
-  if (q.w_max <= q.w_min) m.fail("w_max", "must exceed w_min");
-  // Against standard gravity here; a scene checks its own world.gravity again.
-  if (q.max_thrust() <= q.mass * ctrl::kDefaultGravity) m.fail("w_max", "the rotors cannot lift the vehicle at full speed");
-  {
-    // Relative, not absolute: Fbar's rows in their natural units (thrust per c_f, roll and pitch
-    // per c_f times the mean arm, yaw per c_d), then the condition number. Rotors at y = +-1e-9 m
-    // pass a determinant test but leave roll all but uncontrollable.
-    Eigen::Matrix4d F = q.mixer().matrix();
-    const double arm = std::max(q.arm_length(), 1e-12);
-    F.row(0) /= q.c_f;
-    F.row(1) /= q.c_f * arm;
-    F.row(2) /= q.c_f * arm;
-    F.row(3) /= q.c_d;
-    const Eigen::JacobiSVD<Eigen::Matrix4d> svd(F);
-    const Eigen::Vector4d sv = svd.singularValues();
-    if (!(sv[3] > 1e-6 * sv[0])) {
-      m.fail("rotors", "rotor layout gives a singular or nearly singular mixer (no independent control of thrust and torques)");
-    }
-  }
   if (m.has("drag")) {
     const YamlMap d = m.map("drag");
     q.drag_linear = d.vec3("linear", q.drag_linear);
@@ -104,20 +127,9 @@ QuadrotorModel load_model(const std::string& path) {
     c.finish();
   }
   q.prop_radius = m.positive("prop_radius", q.prop_radius);
-  // Plausibility against the airframe: a rotor's reaction torque per thrust (c_d / c_f, a length)
-  // is a few hundredths of a metre on real propellers, and a propeller fits its arm.
-  if (q.c_d / q.c_f > q.arm_length()) {
-    m.fail("c_d", "c_d / c_f = " + ctrl::format_number(q.c_d / q.c_f) + " m, the reaction torque per thrust, exceeds the arm (" +
-                      ctrl::format_number(q.arm_length()) + " m): not a propeller");
-  }
-  if (q.prop_radius > q.arm_length()) {
-    m.fail("prop_radius", "larger than the arm (" + ctrl::format_number(q.arm_length()) + " m): the propellers would overlap the hub");
-  }
   q.ground_effect = m.boolean("ground_effect", m.has("prop_radius"));
   q.rotor_inertia = m.non_negative("rotor_inertia", 0.0);
-  if (q.rotor_inertia > 0.1 * q.inertia.minCoeff()) {
-    m.fail("rotor_inertia", "more than a tenth of the airframe's smallest moment of inertia: not a rotor");
-  }
+  check_model(q, [&](std::string_view field, const std::string& what) { m.fail(field, what); });
   if (m.has("controller")) {
     read_controller_config(m, "controller", q.controller);
   }

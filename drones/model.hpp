@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,7 +45,14 @@ struct QuadrotorModel {
   ctrl::VehicleParams vehicle(double gravity) const;
 };
 
-/// Loads a model file; errors are InputError with file, line, column and field.
+/// Loads a model file (YAML, or URDF by its .urdf ending: drones/urdf.hpp); errors are
+/// InputError with file, line, column and field.
 QuadrotorModel load_model(const std::string& path);
+
+/// Reports a model's first implausible field (it must not return: it throws).
+using ModelFail = std::function<void(std::string_view field, const std::string& what)>;
+/// The checks every model passes whatever its file format: mass and inertia within bounds and
+/// a rigid body's, rotors that lift it, a well-conditioned mixer, propellers that fit the arms.
+void check_model(const QuadrotorModel& model, const ModelFail& fail);
 
 }  // namespace dronesim

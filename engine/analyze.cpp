@@ -217,6 +217,7 @@ void put_matrix(std::ostringstream& o, const char* title, const json& M) {
 }  // namespace
 
 json analyze_file(const std::string& path, const AnalyzeOptions& options) {
+  if (path.ends_with(".urdf") || path.ends_with(".URDF")) return analyze_model(path, options);
   const YAML::Node root = load_yaml_file(path);
   if (root["rotors"]) return analyze_model(path, options);
   const YamlMap m(root, path, "");

@@ -26,11 +26,12 @@ int Scene::drone_index(const std::string& drone_name) const {
 }
 
 std::string find_model_file(const std::string& model, const std::string& scene_file) {
-  if (model.ends_with(".yaml") || model.find('/') != std::string::npos) {
+  if (model.ends_with(".yaml") || model.ends_with(".urdf") || model.find('/') != std::string::npos) {
     const fs::path p = fs::path(scene_file).parent_path() / model;
     return fs::exists(p) ? p.string() : model;
   }
-  return find_asset("drones/" + model + ".yaml", scene_file);
+  const std::string yaml = find_asset("drones/" + model + ".yaml", scene_file);
+  return yaml.empty() ? find_asset("drones/" + model + ".urdf", scene_file) : yaml;
 }
 
 namespace {
@@ -345,7 +346,7 @@ DroneDesc read_drone(const YamlMap& d, std::size_t i, const std::string& path, c
 
   const std::string model = d.string("model");
   const std::string model_file = find_model_file(model, path);
-  if (model_file.empty()) d.fail("model", "unknown model '" + model + "' (no assets/drones/" + model + ".yaml)");
+  if (model_file.empty()) d.fail("model", "unknown model '" + model + "' (no assets/drones/" + model + ".yaml or .urdf)");
   auto it = parts.models.find(model_file);
   if (it == parts.models.end()) {
     it = parts.models.emplace(model_file, std::make_shared<const QuadrotorModel>(load_model(model_file))).first;

@@ -11,6 +11,7 @@ packages=(
   libepoxy-dev libegl-dev libgl1-mesa-dri libassimp-dev libpng-dev
   libimgui-dev libstb-dev libglfw3-dev libx11-dev
   xvfb xauth xdotool
+  liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   python3 python3-dev python3-numpy python3-pytest pybind11-dev parallel gnuplot-nox
 )
 tools/install_packages.sh "${packages[@]}"
