@@ -48,6 +48,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 # Where the binaries look for assets/ and scenes/ when not told otherwise.
 set(DRONESIM_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
+include(GNUInstallDirs)
 
 add_subdirectory(controllers)
 add_subdirectory(config)
@@ -58,6 +59,27 @@ add_subdirectory(gui)
 add_subdirectory(app)
 add_subdirectory(bench)
 add_subdirectory(python)
+
+# dronesim as a C++ library: `cmake --install build [--prefix P]` puts the headers under
+# P/include/dronesim, the static libraries, the dronesim binary, assets/ and scenes/ under
+# P/share/dronesim, and P/lib/cmake/dronesim/dronesimConfig.cmake, so that another project's
+# find_package(dronesim) gives dronesim::engine, dronesim::render and the rest (examples/cpp/).
+set(dronesim_libraries dronesim_controllers dronesim_config dronesim_drones dronesim_engine dronesim_render_list dronesim_render)
+foreach(lib IN LISTS dronesim_libraries)
+  string(REPLACE "dronesim_" "" short ${lib})
+  set_target_properties(${lib} PROPERTIES EXPORT_NAME ${short})
+endforeach()
+install(TARGETS ${dronesim_libraries} EXPORT dronesimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS dronesim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY controllers config drones engine render DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dronesim FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY assets scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/dronesim)
+install(EXPORT dronesimTargets NAMESPACE dronesim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dronesim)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/dronesimConfig.cmake.in ${PROJECT_BINARY_DIR}/dronesimConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dronesim PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/dronesimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/dronesimConfig.cmake ${PROJECT_BINARY_DIR}/dronesimConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dronesim)
 
 if(DRONESIM_TESTS)
   enable_testing()

@@ -6,6 +6,6 @@ add_library(dronesim_config
   assets.cpp
   overrides.cpp
 )
-target_include_directories(dronesim_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(dronesim_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dronesim>)
 target_compile_definitions(dronesim_config PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")
 target_link_libraries(dronesim_config PUBLIC dronesim_controllers yaml-cpp)

@@ -12,5 +12,5 @@ add_library(dronesim_controllers
   trajectory.cpp
   assignment.cpp
 )
-target_include_directories(dronesim_controllers PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(dronesim_controllers PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dronesim>)
 target_link_libraries(dronesim_controllers PUBLIC Eigen3::Eigen)

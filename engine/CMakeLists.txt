@@ -21,7 +21,7 @@ add_library(dronesim_engine
   sensors.cpp
   ray_cast.cpp
 )
-target_include_directories(dronesim_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(dronesim_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dronesim>)
 target_compile_definitions(dronesim_engine PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")
 find_package(Threads REQUIRED)
 find_package(assimp REQUIRED)

@@ -60,6 +60,15 @@ add_test(NAME Soak.Shortened
          COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/soak.py --duration 60 --binary $<TARGET_FILE:dronesim>)
 set_tests_properties(Soak.Shortened PROPERTIES TIMEOUT 600)
 
+# dronesim as an installed C++ library: examples/cpp built against a staged install (DESTDIR).
+# Not in the sanitizer build, whose libraries need the sanitizers' runtime to link (the
+# example's build knows nothing of it); the packaging is the same.
+if(NOT DRONESIM_SANITIZE)
+  add_test(NAME Install.OutOfTreeExampleBuildsAgainstTheInstalledTree
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/install_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Install.OutOfTreeExampleBuildsAgainstTheInstalledTree PROPERTIES TIMEOUT 600)
+endif()
+
 # Python-driven tests (pytest, Debian python3-pytest): one CTest test per `def test_...` in each
 # file, so that ctest -j spreads them and names the one that failed.
 find_package(Python3 COMPONENTS Interpreter)
