@@ -10,12 +10,22 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include "controllers/controller.hpp"
 #include "drones/mixer.hpp"
 #include "drones/sensor_desc.hpp"
 
 namespace dronesim {
+
+/// A mesh that draws the airframe in place of dronesim's own (a URDF's <visual> meshes).
+struct ModelVisual {
+  std::string file;                                        ///< mesh file (read by assimp where the scene loads)
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();         ///< per axis, of the mesh's own frame
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< the mesh's frame in the body frame (origin: the COM)
+  Eigen::Vector3d colour = Eigen::Vector3d::Zero();        ///< its material's colour...
+  bool coloured = false;                                   ///< ...when it has one (else the drone's)
+};
 
 struct QuadrotorModel {
   std::string name;                                                                   ///< e.g. "seed_quad"
@@ -37,6 +47,7 @@ struct QuadrotorModel {
   bool ground_effect = false;         ///< thrust gain near the ground (default: on when the file gives prop_radius)
   ctrl::ControllerConfig controller;  ///< default controller and gains
   std::vector<SensorDesc> sensors;    ///< the airframe's own sensors, taken by a drone that names them
+  std::vector<ModelVisual> visuals;   ///< drawn instead of the built-in hub, arms and propellers (none: those)
 
   double arm_length() const;  ///< mean distance of the rotors from the COM in the xy plane, m
   double max_thrust() const { return 4.0 * c_f * w_max * w_max; }

@@ -342,6 +342,43 @@ QuadrotorModel load_urdf_model(const std::string& path) {
     q.collision_half_extents = Eigen::Vector3d(reach, reach, 0.25 * q.arm_length());
   }
 
+  // Visual meshes (drawn through assimp where the scene loads), in the body frame.
+  const fs::path here = fs::absolute(path).parent_path();
+  for (const auto& [name, T] : pose) {
+    const urdf::LinkConstSharedPtr link = model->getLink(name);
+    std::vector<urdf::VisualSharedPtr> visuals = link->visual_array;
+    if (visuals.empty() && link->visual) visuals.push_back(link->visual);
+    for (const urdf::VisualSharedPtr& v : visuals) {
+      if (!v || !v->geometry || v->geometry->type != urdf::Geometry::MESH) continue;  // boxes and cylinders: not drawn
+      const auto& mesh = static_cast<const urdf::Mesh&>(*v->geometry);
+      std::string file = mesh.filename;
+      if (file.rfind("file://", 0) == 0) file = file.substr(7);
+      std::vector<fs::path> tries;
+      if (file.rfind("package://", 0) == 0) {
+        // package://PKG/REST: beside the URDF, or one folder up (a package's urdf/ and meshes/).
+        const std::string rest = file.substr(file.find('/', 10) == std::string::npos ? file.size() : file.find('/', 10) + 1);
+        tries = {here / rest, here.parent_path() / rest};
+      } else {
+        tries = {fs::path(file).is_absolute() ? fs::path(file) : here / file};
+      }
+      const auto found = std::find_if(tries.begin(), tries.end(), [](const fs::path& p) {
+        std::error_code e;
+        return fs::is_regular_file(p, e);
+      });
+      if (found == tries.end()) r.fail(r.named(robot, "link", name), "links." + name + ".visual", "mesh '" + mesh.filename + "' not found");
+      ModelVisual mv;
+      mv.file = found->lexically_normal().string();
+      mv.scale = Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      mv.pose = T * to_isometry(v->origin);
+      mv.pose.translation() -= com;
+      if (v->material && v->material->color.a > 0.0f) {
+        mv.colour = Eigen::Vector3d(v->material->color.r, v->material->color.g, v->material->color.b);
+        mv.coloured = true;
+      }
+      q.visuals.push_back(mv);
+    }
+  }
+
   const TiXmlElement* where = props ? props : (plugins.empty() ? robot : plugins[0]);
   check_model(q, [&](std::string_view field, const std::string& what) {
     r.fail(field == "mass" || field == "inertia" ? base : where, std::string(field), what);

@@ -3,10 +3,12 @@
 // kinematic btBvhTriangleMeshShape) and onto the screen, so what is drawn is what is hit.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 namespace dronesim {
 
@@ -16,6 +18,15 @@ struct TriangleMesh {
   std::vector<float> vertices;  ///< 9 floats per triangle
   std::size_t triangles() const { return vertices.size() / 9; }
   Eigen::AlignedBox3f bounds() const;
+};
+
+/// A model's visual mesh, loaded: drawn at the drone's pose times `pose`, scaled per axis.
+struct DroneVisual {
+  std::shared_ptr<const TriangleMesh> mesh;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  Eigen::Vector3d colour = Eigen::Vector3d::Zero();
+  bool coloured = false;
 };
 
 /// Every mesh of the file, triangulated, scaled by `scale`. Throws std::runtime_error with

@@ -320,6 +320,7 @@ void read_world(const YamlMap& w, Scene& s) {
 /// hover LQR is solved once per model and weights (the World reuses the design).
 struct SharedParts {
   std::map<std::string, std::shared_ptr<const QuadrotorModel>> models;
+  std::map<std::string, std::shared_ptr<const std::vector<DroneVisual>>> visuals;  ///< by model file
   std::vector<std::shared_ptr<const ctrl::LqrDesign>> designs;
   std::vector<std::pair<const QuadrotorModel*, ctrl::LqrSettings>> design_keys;
 };
@@ -352,6 +353,20 @@ DroneDesc read_drone(const YamlMap& d, std::size_t i, const std::string& path, c
     it = parts.models.emplace(model_file, std::make_shared<const QuadrotorModel>(load_model(model_file))).first;
   }
   dd.model = it->second;
+  auto& visuals = parts.visuals[model_file];
+  if (!visuals) {
+    // Loaded once per model, here where a mesh that cannot be read is a scene's error.
+    auto loaded = std::make_shared<std::vector<DroneVisual>>();
+    for (const ModelVisual& v : dd.model->visuals) {
+      try {
+        loaded->push_back({std::make_shared<const TriangleMesh>(load_triangle_mesh(v.file)), v.pose, v.scale, v.colour, v.coloured});
+      } catch (const std::runtime_error& e) {
+        d.fail("model", "its visual mesh " + v.file + " cannot be drawn: " + e.what());
+      }
+    }
+    visuals = std::move(loaded);
+  }
+  dd.visuals = visuals;
   if (dd.model->max_thrust() <= dd.model->mass * s.world.gravity) {
     d.fail("model", "its rotors cannot lift it at full speed in this world's gravity (" + ctrl::format_number(s.world.gravity) + " m/s^2)");
   }

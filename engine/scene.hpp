@@ -62,6 +62,8 @@ struct TrajectoryDesc {
 struct DroneDesc {
   std::string name;
   std::shared_ptr<const QuadrotorModel> model;  ///< shared by all drones of one model
+  /// The model's visual meshes, loaded (null or empty: the built-in airframe is drawn).
+  std::shared_ptr<const std::vector<DroneVisual>> visuals;
   InitialState init;
   ctrl::ControllerConfig controller;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();        ///< initial position setpoint, m

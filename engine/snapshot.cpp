@@ -27,6 +27,7 @@ Snapshot take_snapshot(const World& world) {
     o.waypoints.assign(d.waypoints.begin(), d.waypoints.end());
     o.crashed = d.crashed;
     o.name = d.desc->name;
+    o.visuals = d.desc->visuals;
     o.id = world.scene().drone_id(i);
     o.weight = m.mass * world.scene().world.gravity;
     if (d.push_until_tick > world.tick()) o.push_W = d.push_force;

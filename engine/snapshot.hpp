@@ -14,6 +14,8 @@ namespace dronesim {
 
 class World;
 
+struct DroneVisual;  // engine/mesh.hpp
+
 struct DroneSnapshot {
   std::string name;
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();                                      ///< m
@@ -31,6 +33,8 @@ struct DroneSnapshot {
   bool crashed = false;
   bool selected = false;  ///< set by the GUI
   int id = 0;             ///< segmentation id (Scene::drone_id)
+  /// The model's own meshes, drawn instead of the built-in airframe (null or empty: none).
+  std::shared_ptr<const std::vector<DroneVisual>> visuals;
 };
 
 struct TriangleMesh;

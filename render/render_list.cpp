@@ -119,7 +119,17 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     const double depth = std::max(Camera::kNear, (d.p_W - camera.eye()).dot(forward));
     const double arm_px = d.arm_length * focal_px / depth;
     const bool detailed = arm_px >= kDetailPixels, mid = arm_px < kMidDetailPixels;
-    groups[mid ? kBodyLo : kBody].push_back(part(transform(R, p, Vec3::Constant(L)), color, 0.0f));
+    const bool own_meshes = d.visuals && !d.visuals->empty();
+    if (own_meshes) {
+      // The model's own meshes (a URDF's visuals) in place of the hub, arms and propellers.
+      const Mat4 body = transform(R, p, Vec3::Ones());
+      for (const DroneVisual& v : *d.visuals) {
+        const Mat4 m = body * v.pose.matrix().cast<float>() * Vec3(v.scale.cast<float>()).homogeneous().asDiagonal();
+        out.meshes.push_back({v.mesh, part(m, v.coloured && !d.crashed ? Vec3(v.colour.cast<float>()) : color, 0.0f)});
+      }
+    } else {
+      groups[mid ? kBodyLo : kBody].push_back(part(transform(R, p, Vec3::Constant(L)), color, 0.0f));
+    }
     // Markers go by the view's own pixels (options.height may be a scaled-down render target's).
     if (options.overlays && arm_px * camera.height() / options.height < kMarkerPixels) {
       (d.selected ? out.markers : unselected_specks).push_back({p, color, d.name});
@@ -129,7 +139,7 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
     const int motor_group = mid ? (shadow_detailed ? kMotorLo : kMotorLoUnshadowed) : (shadow_detailed ? kMotor : kMotorUnshadowed);
     const int prop_group = mid ? (shadow_detailed ? kPropLo : kPropLoUnshadowed) : (shadow_detailed ? kProp : kPropUnshadowed);
-    for (int r = 0; r < 4; ++r) {
+    for (int r = 0; r < 4 && !own_meshes; ++r) {
       const Vec3 rp = d.rotor_positions.col(r).cast<float>();
       const float yaw = std::atan2(rp.y(), rp.x());
       const float len = rp.head<2>().norm();

@@ -10,6 +10,9 @@
 #include "drones/model.hpp"
 #include "engine/runner.hpp"
 #include "engine/scene.hpp"
+#include "engine/snapshot.hpp"
+#include "render/render_list.hpp"
+#include <filesystem>
 #include "support.hpp"
 
 using namespace dronesim;
@@ -217,4 +220,43 @@ TEST(Urdf, AUrdfModelFliesInTheLessonScene) {
   dir.write("my.urdf", cf2x());
   const Scene own = load_scene(dir.write("s.yaml", "name: s\nduration: 1\ndrones:\n  - {name: a, model: my.urdf, position: [0, 0, 1]}\n"));
   EXPECT_EQ(own.drones[0].model->name, "my");
+}
+
+TEST(Urdf, VisualMeshesAreLoadedAndDrawnInPlaceOfTheBuiltInAirframe) {
+  test::TempDir dir("urdf_visual");
+  // A visual mesh beside the URDF (relative), raised 1 cm and scaled, in the material's colour.
+  std::filesystem::copy_file(test::source_path("assets/meshes/body.obj"), dir.str() + "/hull.obj");
+  std::string urdf = cf2x();
+  urdf.replace(urdf.find("    <collision>"), 0,
+               "    <visual><origin xyz=\"0 0 0.01\" rpy=\"0 0 0\"/><geometry><mesh filename=\"hull.obj\" scale=\"0.05 0.05 0.02\"/>"
+               "</geometry><material name=\"grey\"><color rgba=\"0.5 0.5 0.5 1\"/></material></visual>\n");
+  dir.write("hull.urdf", urdf);
+  const QuadrotorModel q = load_model(dir.str() + "/hull.urdf");
+  ASSERT_EQ(q.visuals.size(), 1u);
+  EXPECT_EQ(q.visuals[0].file, dir.str() + "/hull.obj");
+  EXPECT_EQ(q.visuals[0].scale, Eigen::Vector3d(0.05, 0.05, 0.02));
+  EXPECT_NEAR(q.visuals[0].pose.translation().z(), 0.01, 1e-15);
+  EXPECT_TRUE(q.visuals[0].coloured);
+
+  const Scene s = load_scene(dir.write("s.yaml", "name: s\nduration: 1\ndrones:\n"
+                                                 "  - {name: a, model: hull.urdf, position: [0, 0, 1]}\n"
+                                                 "  - {name: b, model: crazyflie, position: [0.5, 0, 1]}\n"));
+  World world(s, 0);
+  const Snapshot snap = take_snapshot(world);
+  const RenderList list =
+      build_render_list(snap, Camera(Eigen::Vector3d(-1, 0, 1), Eigen::Vector3d(0, 0, 1), 55.0, 640, 480), CameraDesc{}, RenderListOptions{});
+  // The URDF drone: its mesh at its pose (no built-in hub or propellers); the Crazyflie: the built-in.
+  ASSERT_EQ(list.meshes.size(), 1u);
+  EXPECT_EQ(list.meshes[0].mesh->file, dir.str() + "/hull.obj");
+  const Instance& it = list.meshes[0].instance;
+  EXPECT_NEAR(it.model[14], 1.0f + 0.01f, 1e-6f);  // z: the drone's, plus the visual's origin
+  EXPECT_NEAR(it.model[0], 0.05f, 1e-6f);           // the x scale
+  EXPECT_FLOAT_EQ(it.color[0], 0.5f);
+  EXPECT_EQ(list.groups[kBody].size() + list.groups[kBodyLo].size(), 1u);
+  EXPECT_EQ(list.groups[kArm].size(), 4u);
+
+  // A mesh that is not there: one line at its link.
+  urdf.replace(urdf.find("hull.obj"), 8, "gone.obj");
+  EXPECT_NE(error_of(dir.write("gone.urdf", urdf)).find(":4:3: links.base_link.visual: mesh 'gone.obj' not found"), std::string::npos)
+      << error_of(dir.str() + "/gone.urdf");
 }
