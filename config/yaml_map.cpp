@@ -189,7 +189,17 @@ YAML::Node YamlMap::get(std::string_view key) const {
 std::string YamlMap::field(std::string_view key) const { return path_.empty() ? std::string(key) : path_ + "." + std::string(key); }
 
 void YamlMap::fail_at(const YAML::Node& at, const std::string& field_name, const std::string& what) const {
-  const YAML::Mark m = at.Mark();
+  YAML::Mark m = at.Mark();
+  // A copied node has no place (its mark is the default, 0:0 at offset 0, which in a nested map
+  // no node of the file has): take the one of the key it was copied from.
+  if (origins_ && m.pos <= 0 && m.line <= 0 && m.column <= 0) {
+    m = origins_->group;
+    const std::string& pre = origins_->prefix;
+    if (field_name.size() > pre.size() + 1 && field_name.compare(0, pre.size(), pre) == 0 && field_name[pre.size()] == '.') {
+      const std::string key = field_name.substr(pre.size() + 1, field_name.find_first_of(".[", pre.size() + 1) - pre.size() - 1);
+      if (const auto it = origins_->keys.find(key); it != origins_->keys.end()) m = it->second;
+    }
+  }
   throw InputError(file_, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, field_name, what);
 }
 
@@ -289,6 +299,16 @@ Eigen::Vector3d YamlMap::vec3(std::string_view key, std::optional<Eigen::Vector3
   return vector(key, 3);
 }
 
-YamlMap YamlMap::map(std::string_view key) const { return YamlMap(required(key), file_, field(key)); }
+YamlMap YamlMap::map(std::string_view key) const {
+  YamlMap m(required(key), file_, field(key));
+  m.origins_ = origins_;
+  return m;
+}
+
+YamlMap YamlMap::child(const YAML::Node& node, std::string path) const {
+  YamlMap m(node, file_, std::move(path));
+  m.origins_ = origins_;
+  return m;
+}
 
 }  // namespace dronesim

@@ -10,6 +10,8 @@
 #include <initializer_list>
 #include <optional>
 #include <stdexcept>
+#include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -85,6 +87,17 @@ class YamlMap {
   [[noreturn]] void fail(std::string_view key, const std::string& what) const;
   /// Error at an arbitrary node.
   [[noreturn]] void fail_at(const YAML::Node& at, const std::string& field, const std::string& what) const;
+  /// Where errors point for nodes copied from elsewhere in the file (a group's drones are made
+  /// from copies of its keys, which have no place of their own): under `prefix`, the mark of
+  /// the top-level key the field is in, else `group`. Maps read from this one inherit it.
+  struct Origins {
+    std::string prefix;
+    std::map<std::string, YAML::Mark> keys;
+    YAML::Mark group;
+  };
+  void located_by(std::shared_ptr<Origins> origins) { origins_ = std::move(origins); }
+  /// A map inside this one (a list's entry): same file, the given field path, the same origins.
+  YamlMap child(const YAML::Node& node, std::string path) const;
 
  private:
   YAML::Node required(std::string_view key) const;
@@ -94,6 +107,7 @@ class YamlMap {
   std::string file_;
   std::string path_;
   mutable std::vector<std::string> asked_;  ///< the keys readers asked about: the valid ones
+  std::shared_ptr<const Origins> origins_;
 };
 
 /// The candidate nearest to `word` by edit distance, or "" when none is within a third of its

@@ -149,7 +149,7 @@ std::vector<SensorDesc> read_sensors(const YamlMap& m, const char* key, double p
     const std::string field = m.field(key) + "[" + std::to_string(i) + "]";
     const bool by_name = list[i].IsScalar();
     if (!by_name && !(list[i].IsMap() && list[i]["from"])) {
-      out.push_back(read_sensor(YamlMap(list[i], m.file(), field), physics_hz, names));
+      out.push_back(read_sensor(m.child(list[i], field), physics_hz, names));
       continue;
     }
     // One of the model's own sensors, by name; the map form may rename it and change its rate.

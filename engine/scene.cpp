@@ -217,7 +217,7 @@ TrajectoryDesc read_trajectory(const YamlMap& t, const Eigen::Vector3d& origin, 
     const std::vector<Eigen::Vector3d> w = read_points(t, "waypoints");
     if (w.size() > kMaxPathWaypoints) t.fail("waypoints", "more than 20000 waypoints in one path");
     if (g_scene_waypoints && (*g_scene_waypoints += static_cast<long>(w.size())) > kMaxSceneWaypoints) {
-      t.fail("waypoints", "the scene's paths have more than 100000 waypoints in all (each drone of a group solves its own)");
+      t.fail("waypoints", "the scene's paths have more than 100000 waypoints in all");
     }
     for (const Eigen::Vector3d& p : w) {
       if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) t.fail("waypoints", "a waypoint farther than 1e6 m from the origin");
@@ -336,8 +336,9 @@ std::shared_ptr<const ctrl::LqrDesign> hover_design(SharedParts& parts, const Qu
   return parts.designs.back();
 }
 
+/// `shared_path`: a group's path, solved once for all its drones (its trajectory node is that path).
 DroneDesc read_drone(const YamlMap& d, std::size_t i, const std::string& path, const Scene& s, SharedParts& parts,
-                     std::set<std::string>& names) {
+                     std::set<std::string>& names, const TrajectoryDesc* shared_path = nullptr) {
   DroneDesc dd;
   dd.name = d.string("name", "d" + std::to_string(i));
   if (!names.insert(dd.name).second) d.fail("name", "duplicate drone name '" + dd.name + "'");
@@ -385,7 +386,7 @@ DroneDesc read_drone(const YamlMap& d, std::size_t i, const std::string& path, c
 
   if (d.has("trajectory")) {
     if (d.has("target")) d.fail("target", "give either target or trajectory, not both");
-    dd.trajectory = read_trajectory(d.map("trajectory"), dd.init.p_W, 0.0);
+    dd.trajectory = shared_path ? *shared_path : read_trajectory(d.map("trajectory"), dd.init.p_W, 0.0);
   }
 
   if (d.has("sensors")) dd.sensors = read_sensors(d, "sensors", s.world.physics_hz, dd.model->sensors);
@@ -478,13 +479,16 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
   for (const char* k : {"model", "controller", "trajectory", "color", "yaw", "ground_effect", "rotor_speed", "sensors"}) {
     if (g.has(k)) shared[k] = g.get(k);
   }
-  // A shared path is solved once per drone: its waypoints count `count` times, refused up front
-  // (before the first solve) when that is over the scene's limit.
-  if (g_scene_waypoints && g.has("trajectory") && g.get("trajectory").IsMap()) {
-    const YAML::Node w = g.get("trajectory")["waypoints"];
-    if (w && w.IsSequence() && *g_scene_waypoints + static_cast<long>(w.size()) * count > kMaxSceneWaypoints) {
-      g.fail("trajectory", "the scene's paths have more than 100000 waypoints in all (each drone of a group solves its own)");
-    }
+  // A shared path goes through the same waypoints whatever the drone's slot: it is solved once
+  // for the group (100 drones on a 60-point path loaded in 16 s when each solved its own).
+  // Where each shared key stands in the file (the drones' copies of them have no place).
+  auto origins = std::make_shared<YamlMap::Origins>();
+  origins->group = g.node().Mark();
+  for (const auto& kv : shared) origins->keys[kv.first.Scalar()] = g.get(kv.first.Scalar()).Mark();
+  std::optional<TrajectoryDesc> shared_path;
+  if (g.has("trajectory") && g.get("trajectory").IsMap() && g.get("trajectory")["type"] &&
+      g.get("trajectory")["type"].IsScalar() && g.get("trajectory")["type"].Scalar() == "path") {
+    shared_path = read_trajectory(g.map("trajectory"), group.center, 0.0);
   }
   // overrides: {INDEX: {drone keys}}: one drone of the group differs (a colour, a gain, a slot).
   std::map<int, YAML::Node> overrides;
@@ -504,6 +508,7 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
   }
   const int width = std::max(3, static_cast<int>(std::to_string(count - 1).size()));
   for (int k = 0; k < count; ++k) {
+    // A copy: nodes assigned from one shared document merge their memory (quadratic in count).
     YAML::Node d = YAML::Clone(shared);
     std::string index = std::to_string(k);
     index.insert(0, static_cast<std::size_t>(width) - index.size(), '0');
@@ -519,7 +524,11 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
     const std::string field = g.path() + ".drone[" + std::to_string(k) + "]";
     group.members.push_back(static_cast<int>(s.drones.size()));
     group.slots.push_back(p);
-    s.drones.push_back(read_drone(YamlMap(d, path, field), s.drones.size(), path, s, parts, names));
+    YamlMap dm(d, path, field);
+    origins->prefix = field;
+    dm.located_by(origins);  // the copies' errors point where the group gave the key
+    const bool own_trajectory = overrides.count(k) && static_cast<const YAML::Node&>(overrides.at(k))["trajectory"];
+    s.drones.push_back(read_drone(dm, s.drones.size(), path, s, parts, names, own_trajectory || !shared_path ? nullptr : &*shared_path));
     sources.push_back({g.node().Mark(), field + " (" + d["name"].Scalar() + ")"});
   }
   s.groups.push_back(std::move(group));

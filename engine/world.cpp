@@ -43,18 +43,16 @@ World::World(const Scene& scene, std::uint64_t seed) : scene_(&scene), seed_(see
 World::~World() { tear_down(); }
 
 void World::tear_down() {
-  for (auto& d : drones_) {
-    if (d.in_world) dynamics_->removeRigidBody(&d.quad->body());
-  }
-  if (ground_) dynamics_->removeRigidBody(ground_.get());
-  for (auto& b : obstacle_bodies_) dynamics_->removeRigidBody(b.get());
+  // The Bullet world goes first, with every body still in it: its destructor releases each
+  // body's broadphase proxy in one pass. Removing the bodies one by one costs a linear search
+  // of Bullet's object array each, quadratic in all: 460 s for 1e5 drones.
+  dynamics_.reset();
   obstacle_bodies_.clear();
   obstacle_motion_.clear();
   obstacle_shapes_.clear();
   drones_.clear();
   ground_.reset();
   ground_shape_.reset();
-  dynamics_.reset();
   solver_.reset();
   broadphase_.reset();
   dispatcher_.reset();

@@ -64,6 +64,12 @@ set_tests_properties(Soak.Shortened PROPERTIES TIMEOUT 600)
 # Not in the sanitizer build, whose libraries need the sanitizers' runtime to link (the
 # example's build knows nothing of it); the packaging is the same.
 if(NOT DRONESIM_SANITIZE)
+  # 1e5 drones, one tick, files written and the process gone well inside the time-out (the
+  # quadratic teardown took 460 s here; now about 9 s, most of it loading).
+  add_test(NAME Reliability.AHundredThousandDronesExitPromptly
+           COMMAND $<TARGET_FILE:dronesim> run ${PROJECT_SOURCE_DIR}/tests/scenes/grid_100k.yaml --no-plots
+                   --out ${PROJECT_BINARY_DIR}/test-output/grid_100k)
+  set_tests_properties(Reliability.AHundredThousandDronesExitPromptly PROPERTIES TIMEOUT 120)
   add_test(NAME Install.OutOfTreeExampleBuildsAgainstTheInstalledTree
            COMMAND ${PROJECT_SOURCE_DIR}/tests/install_example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(Install.OutOfTreeExampleBuildsAgainstTheInstalledTree PROPERTIES TIMEOUT 600)

@@ -300,9 +300,15 @@ INSTANTIATE_TEST_SUITE_P(
         // Unbounded cost from valid-looking input: a path's solve is linear, and its size bounded.
         Hostile{"PathWithTooManyWaypoints", good_drone("trajectory: " + path_of(20001)), "",
                 "trajectory.waypoints: more than 20000 waypoints in one path"},
-        Hostile{"GroupPathsTooManyWaypointsInAll",
-                "name: g\nduration: 1\ngroups:\n  - {name: g, count: 6, model: seed_quad, layout: line, spacing: 2, trajectory: " +
-                    path_of(20000) + "}\n",
+        Hostile{"PathsTooManyWaypointsInAll",
+                [] {
+                  std::string s = "name: g\nduration: 1\ndrones:\n";
+                  for (int i = 0; i < 6; ++i) {
+                    s += "  - {name: d" + std::to_string(i) + ", model: seed_quad, position: [" + std::to_string(2 * i) +
+                         ", 0, 1], trajectory: " + path_of(20000) + "}\n";
+                  }
+                  return s;
+                }(),
                 "", "the scene's paths have more than 100000 waypoints in all"},
         Hostile{"MillionDroneGroup", "name: g\nduration: 1\ngroups:\n  - {name: g, count: 1000000, model: seed_quad, layout: grid}\n", "",
                 "groups[0].count: more than 100000 drones in the scene"},

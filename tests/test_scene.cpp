@@ -293,3 +293,37 @@ TEST(Groups, FormationChangesOfHugeGroupsAreRefusedUpFront) {
   EXPECT_EQ(load_text(scene(20, 2)).drones.size(), 20u);
   EXPECT_NE(error_of(scene(2000, 5)).find("events[4].formation: the scene's formation changes add up to more than"), std::string::npos);
 }
+
+TEST(Groups, ErrorsInAGroupsSharedKeysPointAtTheGroupsLine) {
+  // The group's key the drone's copy came from (line 6, its value), not 1:1 of a generated drone.
+  const std::string gains = error_of("name: g\ngroups:\n  - name: w\n    count: 3\n    model: crazyflie\n    controller: {gains: {kp: [1, 1, -5]}}\n");
+  EXPECT_NE(gains.find(":6:17: groups[0].drone[0].controller.gains.kp: "), std::string::npos) << gains;
+  const std::string rate = error_of("name: g\ngroups:\n  - name: w\n    count: 2\n    model: crazyflie\n"
+                                    "    sensors: [{type: range, name: r, rate_hz: 5000}]\n");
+  EXPECT_NE(rate.find(":6:14: groups[0].drone[0].sensors[0].rate_hz: above physics_hz"), std::string::npos) << rate;
+  // A key the group made itself (the slot's position) points at the group.
+  const std::string inside = error_of("name: g\nobstacles:\n  - {name: wall, shape: box, size: [1, 1, 5], position: [1, 0, 0]}\n"
+                                      "groups:\n  - {name: w, count: 3, model: crazyflie, layout: line, spacing: 1, altitude: 1}\n");
+  EXPECT_NE(inside.find(":5:5: groups[0].drone[2] (w_002): starts inside obstacle 'wall'"), std::string::npos) << inside;
+}
+
+TEST(Groups, AGroupsPathIsSolvedOnceAndOverridesStayTheirDronesOwn) {
+  std::string path = "{type: path, waypoints: [";
+  for (int i = 0; i < 60; ++i) path += std::string(i ? ", " : "") + "[" + std::to_string(i) + ", " + std::to_string(i % 7) + ", 2]";
+  path += "], times: [";
+  for (int i = 0; i < 60; ++i) path += std::string(i ? ", " : "") + std::to_string(i);
+  path += "]}";
+  const Scene s = load_text("name: g\nduration: 1\ngroups:\n  - {name: w, count: 100, model: crazyflie, layout: grid, spacing: 1, "
+                            "color: [0.1, 0.2, 0.3], trajectory: " + path +
+                            ", overrides: {7: {color: [0.9, 0.8, 0.7], trajectory: {type: hold, position: [0, 0, 3]}}}}\n");
+  ASSERT_EQ(s.drones.size(), 100u);
+  // One solve: every drone but the overridden one flies the same polynomial object.
+  for (std::size_t i = 1; i < 100; ++i) {
+    if (i == 7) continue;
+    ASSERT_EQ(s.drones[i].trajectory->shape.get(), s.drones[0].trajectory->shape.get()) << i;
+  }
+  EXPECT_NE(s.drones[7].trajectory->shape.get(), s.drones[0].trajectory->shape.get());
+  EXPECT_EQ(s.drones[7].color, Eigen::Vector3d(0.9, 0.8, 0.7));
+  EXPECT_EQ(s.drones[6].color, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(s.drones[8].color, Eigen::Vector3d(0.1, 0.2, 0.3));
+}
