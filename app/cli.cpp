@@ -78,6 +78,7 @@ namespace {
 struct Raw {
   std::optional<std::string> run_seed, run_out, gui_seed, seeds_text;
   std::optional<double> max_work, max_memory, max_output, tune_max_work, render_scale;
+  std::optional<long> max_frames;  ///< as given (the window's -1, "no limit", is not a value to give)
   std::string run_size = "640x480", gui_size;
 };
 
@@ -111,7 +112,7 @@ Commands declare(CLI::App& app, Invocation& inv, Raw& raw) {
   CLI::App* gui = c.gui = app.add_subcommand("gui", "open the interactive window (default scene: scenes/click_demo.yaml)");
   gui->add_option("scene", inv.gui.scene, "scene file (YAML)");
   gui->add_option("--size", raw.gui_size, "window size WxH (default " + raw.gui_size + ")");
-  gui->add_option("--max-frames", g.max_frames, "draw this many frames, then exit 0");
+  gui->add_option("--max-frames", raw.max_frames, "draw this many frames, then exit 0");
   gui->add_option("--screenshot", g.screenshot, "save the window as PNG after the last frame (with --max-frames)");
   gui->add_option("--record", g.record, "write the input events with their ticks (for run --replay)");
   gui->add_option("--out", g.out_dir, "also write telemetry.csv and summary.json here");
@@ -215,7 +216,10 @@ void check_gui(Invocation& inv, const Raw& raw) {
   GuiOptions& g = inv.gui.window;
   inv.command = Invocation::Command::gui;
   parse_size(inv, raw.gui_size, g.width, g.height, 480);
-  if (g.max_frames == 0 || g.max_frames < -1) inv.fail("--max-frames", "must be a positive number of frames");
+  if (raw.max_frames) {
+    if (*raw.max_frames <= 0) inv.fail("--max-frames", "must be a positive number of frames");
+    g.max_frames = *raw.max_frames;
+  }
   if (!g.screenshot.empty() && g.max_frames < 0) inv.fail("--screenshot", "needs --max-frames N");
   if (!(g.speed >= 0.1 && g.speed <= 10.0)) inv.fail("--speed", "must be between 0.1 and 10");
   if (raw.render_scale) {

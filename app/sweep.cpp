@@ -470,6 +470,7 @@ int run(const Options& opt) {
   const fs::path dir = fs::absolute(opt.out_dir).lexically_normal();
   const bool exists = fs::exists(dir);
   if (opt.resume && !fs::exists(dir / "sweep.json")) fail_arg(opt.columns.resume, "--resume", "no sweep in " + dir.string() + " to resume");
+  if (exists && !fs::is_directory(dir)) fail_arg(opt.columns.out, "--out", dir.string() + " is a file, not a folder");
   if (!opt.resume && exists && !(fs::is_directory(dir) && fs::is_empty(dir))) {
     fail_arg(opt.columns.out, "--out", dir.string() + " already holds files; give --resume to finish a sweep there, or another --out");
   }

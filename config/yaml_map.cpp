@@ -35,8 +35,15 @@ std::string escaped(const std::string& text) {
   return out;
 }
 
+/// Echoed input is cut short: a 100 MB key made a 100 MB error line.
+std::string shortened(const std::string& s, std::size_t most) {
+  if (s.size() <= most) return s;
+  return s.substr(0, most) + "... (" + std::to_string(s.size()) + " bytes)";
+}
+
 std::string format_error(const std::string& file, int line, int col, const std::string& field, const std::string& what) {
-  return escaped(file) + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + escaped(field) + ": " + escaped(what);
+  return escaped(shortened(file, 1000)) + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + escaped(shortened(field, 200)) +
+         ": " + escaped(shortened(what, 500));
 }
 
 /// Where a second document starts, if the text has one.

@@ -48,6 +48,8 @@ void check_model(const QuadrotorModel& q, const ModelFail& fail) {
   if (!(q.c_f > 0.0)) fail("c_f", "must be positive");
   if (!(q.c_d > 0.0)) fail("c_d", "must be positive");
   if (!(q.motor_tau >= 0.0)) fail("motor_tau", "must not be negative");
+  // Published motor time constants are 10-100 ms; seconds are a typo (ms given as s).
+  if (q.motor_tau > 2.0) fail("motor_tau", "more than 2 s: not a rotor's time constant (published ones are 10 to 100 ms)");
   if (q.w_max > 1e5) fail("w_max", "must be at most 1e5 rad/s (about 950 000 rpm)");
   if (!(q.w_max > q.w_min)) fail("w_max", "must exceed w_min");
   // Against standard gravity here; a scene checks its own world.gravity again.

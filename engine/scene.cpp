@@ -160,6 +160,12 @@ InputEvent read_input_event(const YamlMap& e, const Scene& s, long tick) {
       in.value.numbers.assign(n.data(), n.data() + n.size());
     }
     if (const std::string why = check_value(*spec, in.value); !why.empty()) set.fail("value", why);
+    // A loop rate must divide physics_hz whatever else the script sets (the world would keep
+    // the old controller at run time): refused here, as the panel refuses it.
+    if ((in.field == "rate_hz" || in.field == "position_rate_hz") && !ctrl::divides_rate(in.value.numbers[0], s.world.physics_hz)) {
+      set.fail("value", in.field + " " + ctrl::format_number(in.value.numbers[0]) + " Hz does not divide physics_hz (" +
+                            ctrl::format_number(s.world.physics_hz) + " Hz) evenly");
+    }
     set.finish();
   }
   return in;

@@ -505,7 +505,19 @@ std::vector<InputEvent> read_recording(const std::string& path, long& end_tick, 
   int n = 0;
   end_tick = -1;
   bool header = false;
-  while (std::getline(in, line)) {
+  // Line by line, each bounded: a recording's lines are short, and a whole 100 MB line parsed
+  // as JSON took 2.9 GB.
+  constexpr std::size_t kMaxLine = 64 * 1024;
+  const auto next_line = [&]() {
+    line.clear();
+    int c = 0;
+    while ((c = in.get()) != std::char_traits<char>::eof() && c != '\n') {
+      if (line.size() == kMaxLine) throw InputError(path, n + 1, 1, "line", "longer than 64 KiB: not a recording's line");
+      line.push_back(static_cast<char>(c));
+    }
+    return c != std::char_traits<char>::eof() || !line.empty();
+  };
+  while (next_line()) {
     ++n;
     if (line.empty()) continue;
     const auto fail = [&](const std::string& field, const std::string& what) { throw InputError(path, n, 1, field, what); };
@@ -528,10 +540,17 @@ std::vector<InputEvent> read_recording(const std::string& path, long& end_tick, 
     if (end_tick >= 0) fail("end", "events after the end line");
     try {
       InputEvent e;
-      e.tick = j.at("tick").get<long>();
-      // Session ticks only move forward: a negative or earlier tick is not a recording's.
-      if (e.tick < 0) fail("tick", "negative");
-      if (e.tick > static_cast<long>(kMaxTicks)) fail("tick", "past the limit of 1e12 physics ticks");
+      // Session ticks only move forward: a negative or earlier tick is not a recording's. Read
+      // as the number it is (a cast of 1e300 or 2^64 - 1 to long is no tick at all).
+      const json& tick = j.at("tick");
+      if (!tick.is_number()) fail("tick", "expected a whole number of physics ticks");
+      const double value = tick.is_number_unsigned()  ? static_cast<double>(tick.get<std::uint64_t>())
+                           : tick.is_number_integer() ? static_cast<double>(tick.get<std::int64_t>())
+                                                      : tick.get<double>();
+      if (!(value >= 0.0)) fail("tick", "negative");
+      if (value != std::floor(value)) fail("tick", "not a whole number of physics ticks");
+      if (value > kMaxTicks) fail("tick", "past the limit of 1e12 physics ticks");
+      e.tick = static_cast<long>(value);
       if (!events.empty() && e.tick < events.back().tick) fail("tick", "earlier than the event before it (ticks must not go backwards)");
       const std::string kind = j.at("kind").get<std::string>();
       const auto vec = [&](const char* key, int size) {
