@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "config/yaml_map.hpp"
+#include "engine/tunable.hpp"
 
 namespace dronesim {
 namespace {
@@ -40,6 +41,14 @@ RunCost estimate_cost(const Scene& scene, double ticks, bool telemetry) {
   const auto drones = static_cast<double>(scene.drones.size());
   RunCost c;
   c.work = drones * ticks;
+  // A scripted change of a drone's controller may be a new LQR design (a Riccati solve, about
+  // 9 ms, as much as 18,000 drone-ticks): each counts that much. 1e5 of them ran for 15 min.
+  constexpr double kRedesignWork = 2e4;
+  for (const InputEvent& e : scene.inputs) {
+    if (e.kind != InputEvent::Kind::set) continue;
+    const FieldSpec* spec = find_field(e.field);
+    if (spec && spec->scope == FieldSpec::Scope::controller) c.work += kRedesignWork;
+  }
   c.memory = 32e6 + 16e3 * drones;
   const double rows = drones * std::floor(ticks / std::round(scene.world.physics_hz / scene.world.log_hz) + 1.0);
   c.output = telemetry ? 512.0 * rows : 0.0;

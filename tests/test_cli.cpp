@@ -486,6 +486,15 @@ INSTANTIATE_TEST_SUITE_P(
         Hostile{"ScriptedSetRateNotDividingPhysics",
                 kGood + "events:\n  - {t: 0.5, set: {drone: d0, field: rate_hz, value: 333}}\n",
                 "", "rate_hz 333 Hz does not divide physics_hz"},
+        // 1 drone for 1000 ticks is within 20000 drone-ticks; three controller changes (each a
+        // possible LQR design, 2e4 drone-ticks) are not.
+        Hostile{"ScriptedRedesignsCountInTheBudget",
+                kGood + "events:\n" + [] {
+                  std::string e;
+                  for (int i = 0; i < 3; ++i) e += "  - {t: 0." + std::to_string(i + 1) + ", set: {drone: d0, field: type, value: lqr}}\n";
+                  return e;
+                }(),
+                "--max-work 20000", "--max-work"},
         Hostile{"GuiMaxFramesMinusOne", "", "", "--max-frames: must be a positive number of frames", {}, "gui {scene} --max-frames -1"},
         Hostile{"ModelMotorTauInSeconds", kUsesModel, "", "motor_tau: more than 2 s", seed_quad_with("motor_tau: 0.02 ", "motor_tau: 20 ")},
         Hostile{"SweepOutIsAFile", "", "", "is a file, not a folder", {}, "sweep {scene} --set world.wind.velocity=[0,0,0] --out {scene}"},
