@@ -79,6 +79,8 @@ class Simulation {
              const std::string& text) {
     // A scene file, or scene text (then scene_path names it in messages and places it for
     // finding models), and overrides by key path, as `dronesim sweep --set` applies them.
+    // Text is held to the limit files are (a 20 MB text was parsed).
+    if (text.size() > dronesim::kMaxInputBytes) value_error("text: larger than the 16 MiB limit for scenes");
     YAML::Node root = text.empty() ? dronesim::load_yaml_file(scene_path) : YAML::Load(text);
     for (const auto& [key, value] : overrides) {
       const std::string k = py::str(key);
@@ -141,6 +143,7 @@ class Simulation {
   }
 
   py::dict state() const {
+    live();  // after close(): refused, as step is
     const std::size_t n = size();
     py::array_t<double> p({n, std::size_t{3}}), v({n, std::size_t{3}}), q({n, std::size_t{4}}), w({n, std::size_t{3}}),
         rotors({n, std::size_t{4}}), target({n, std::size_t{3}});
@@ -190,6 +193,7 @@ class Simulation {
   /// "ranges" (channels, points_per_channel) float32, max_range on a miss}; imu: {"t",
   /// "accel" (3,), "gyro" (3,), "imu" (6,) float64}. Before a sensor's first sample, t is -1.
   py::dict sensors() const {
+    live();  // after close(): refused, as step is
     py::dict out;
     const dronesim::World& world = session_->world();
     for (std::size_t i = 0; i < world.size(); ++i) out[py::str(world.drone(i).desc->name)] = py::dict();
@@ -265,6 +269,7 @@ class Simulation {
 
   /// The scene's obstacles as they are now: [{name, shape, position, size|radius|height|file, id}].
   py::list obstacles() const {
+    live();  // after close(): refused, as step is
     py::list out;
     const dronesim::World& world = session_->world();
     for (std::size_t k = 0; k < world.obstacles().size(); ++k) {
@@ -354,6 +359,7 @@ class Simulation {
   ///   rotors: w_i = w_hover (1 + 0.05 a_i);   ctbr: T = m g (1 + 0.5 a_0), w_d = pi a_1..3;
   ///   target: p_d = goal + reach a.
   void apply_action(const std::string& kind, const py::handle& action, const py::handle& goal, double reach) {
+    live();  // after close(): refused, as step is
     const auto n = static_cast<py::ssize_t>(size());
     const bool target = kind == "target";
     if (!target && kind != "rotors" && kind != "ctbr") value_error("action type: expected rotors, ctbr or target");
@@ -388,6 +394,7 @@ class Simulation {
   /// the distances to the goals, whether any drone is out of bounds (farther than `bounds` from
   /// its start on an axis, or below `floor`), and whether any crashed.
   py::tuple observe(const py::handle& goal, const py::handle& start, double bounds, double floor) const {
+    live();  // after close(): refused, as step is
     const auto n = static_cast<py::ssize_t>(size());
     const auto g = checked(goal, n, 3, "goal");
     const auto s0 = checked(start, n, 3, "start");
@@ -417,6 +424,7 @@ class Simulation {
   }
 
   void set_targets(const py::handle& targets) {
+    live();  // after close(): refused, as step is
     const auto a = checked(targets, static_cast<py::ssize_t>(size()), 3, "set_targets");
     for (std::size_t i = 0; i < size(); ++i) {
       const double* r = a.data() + 3 * i;
@@ -425,11 +433,13 @@ class Simulation {
   }
 
   void set_target(const py::handle& who, const py::handle& p, std::optional<double> yaw) {
+    live();  // after close(): refused, as step is
     if (yaw && !std::isfinite(*yaw)) value_error("set_target: yaw must be finite");
     session_->submit(dronesim::cmd::SetTarget{index(who), vec3(p, "set_target"), yaw});
   }
 
   void set_trajectory(const py::handle& who, const py::handle& spec) {
+    live();  // after close(): refused, as step is
     const std::size_t i = index(who);
     const dronesim::ctrl::State x = session_->world().drone(i).quad->state();
     // Relative to where the drone is now, starting now unless the spec gives `start`.
@@ -440,6 +450,7 @@ class Simulation {
   /// Gains by the panel's field names without "gains." (kp=[...], i_limit=..., anti_windup=...),
   /// checked against the same ranges as the panel and scripted `set` events (engine/tunable).
   void set_gains(const py::handle& who, const py::kwargs& gains) {
+    live();  // after close(): refused, as step is
     const std::size_t i = index(who);
     dronesim::ctrl::ControllerConfig c = session_->world().drone(i).controller->config();
     for (const auto& [key, value] : gains) {
@@ -469,6 +480,7 @@ class Simulation {
 
   /// Commands for every drone of the given external input kind (N x 4).
   void set_external(const py::handle& u, dronesim::ctrl::ExternalInput kind, const char* what) {
+    live();  // after close(): refused, as step is
     const auto a = checked(u, static_cast<py::ssize_t>(size()), 4, what);
     for (std::size_t i = 0; i < size(); ++i) {
       const dronesim::DroneRuntime& d = require_external(i, kind, what);
@@ -487,6 +499,7 @@ class Simulation {
   }
 
   void push(const py::handle& who, const py::handle& force, double duration) {
+    live();  // after close(): refused, as step is
     if (!(std::isfinite(duration) && duration > 0.0)) value_error("push: duration must be a positive number of seconds");
     session_->submit(dronesim::cmd::Push{index(who), vec3(force, "push"), duration});
   }
@@ -508,6 +521,7 @@ class Simulation {
 
   /// The run so far drawn into `path` (a PNG, engine/plots.hpp), the plots.png of `dronesim run`.
   void plot(const std::string& path) const {
+    live();  // after close(): refused, as step is
     const std::string why = session_->write_plots(path);
     if (!why.empty()) throw std::runtime_error("plot: " + why);
   }
@@ -524,6 +538,7 @@ class Simulation {
   /// The scene's view (or `camera`'s), as rgb (h, w, 3) uint8; with depth or segmentation, a dict
   /// {"rgb", "depth", "segmentation"} as Simulation.sensors() gives a camera's.
   py::object render(int width, int height, const py::object& camera, bool depth, bool segmentation) {
+    live();  // after close(): refused, as step is
     if (width < 16 || height < 16 || width > 8192 || height > 8192) value_error("render: size must be within 16 to 8192 pixels a side");
     dronesim::CameraDesc look = scene_->camera;
     std::optional<Eigen::Vector3d> up;

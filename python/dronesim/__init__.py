@@ -45,8 +45,10 @@ class Simulation(_core.Simulation):
 
     def __init__(self, scene, seed=None, overrides=None, out_dir="", text=""):
         if seed is not None:
-            if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= 2**53:
                 raise ValueError("seed: must be a whole number from 0 to 2^53")
+        if not isinstance(text, str):
+            raise ValueError("text: expected the scene as a str")
         super().__init__(str(scene), seed, dict(overrides or {}), str(out_dir), text)
         if self.scripted_inputs:
             import warnings

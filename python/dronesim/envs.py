@@ -40,6 +40,9 @@ observing the lidar by default; touching a pole ends the episode (reward -10).
 render() returns None unless render_mode is "rgb_array".
 """
 
+import json
+import math
+
 import numpy as np
 
 from . import _core
@@ -151,10 +154,18 @@ class _DroneEnv(_Env):
         self.observations = observations
         if action_type not in ACTION_TYPES:
             raise ValueError(f"action_type: expected one of {ACTION_TYPES}, got {action_type!r}")
-        if not isinstance(n_drones, int) or not 1 <= n_drones <= 1000:
+        if isinstance(n_drones, bool) or not isinstance(n_drones, int) or not 1 <= n_drones <= 1000:
             raise ValueError("n_drones: expected a whole number from 1 to 1000")
+        for name, hz in (("physics_hz", physics_hz), ("control_hz", control_hz)):
+            if isinstance(hz, bool) or not isinstance(hz, int) or not 1 <= hz <= 100000:
+                raise ValueError(f"{name}: expected a whole number of Hz from 1 to 100000, got {hz!r}")
         if physics_hz % control_hz != 0:
-            raise ValueError("control_hz must divide physics_hz")
+            raise ValueError("control_hz: must divide physics_hz")
+        for name, v, lo in (("episode_seconds", episode_seconds, 0.0), ("bounds", bounds, 0.0), ("altitude", altitude, 0.0)):
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v) or not v > lo:
+                raise ValueError(f"{name}: expected a finite positive number, got {v!r}")
+        if not isinstance(model, str) or not model:
+            raise ValueError(f"model: expected a model name or file as a str, got {model!r}")
         if render_mode not in (None, "rgb_array"):
             raise ValueError("render_mode: only 'rgb_array'")
         self.n, self.action_type, self.model_name = n_drones, action_type, model
@@ -203,7 +214,8 @@ class _DroneEnv(_Env):
                            "channels: [%s], near: 0.05, far: 20}" % (CAMERA_SIZE + (self.control_hz, channels)))
         extra = f", sensors: [{', '.join(sensors)}]" if sensors else ""
         for i, p in enumerate(starts):
-            lines.append(f"  - {{name: d{i}, model: {self.model_name}, position: [{p[0]!r}, {p[1]!r}, {p[2]!r}], "
+            # The model as one quoted scalar (JSON's string is YAML's): never pasted into the text.
+            lines.append(f"  - {{name: d{i}, model: {json.dumps(self.model_name)}, position: [{p[0]!r}, {p[1]!r}, {p[2]!r}], "
                          f"controller: {self._controller()}{extra}}}")
         return "\n".join(lines) + "\n" + self._world_text()
 
@@ -347,8 +359,8 @@ class VectorEnv:
     info["final_observation"][i]), as Gymnasium's vector environments do with same-step reset."""
 
     def __init__(self, env_class, num_envs, **kwargs):
-        if num_envs < 1:
-            raise ValueError("num_envs must be at least 1")
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+            raise ValueError("num_envs: expected a whole number, at least 1")
         self.envs = [env_class(**kwargs) for _ in range(num_envs)]
         self.num_envs = num_envs
         self.single_action_space = self.envs[0].action_space
@@ -363,6 +375,8 @@ class VectorEnv:
         return np.stack(obs), infos
 
     def step(self, actions):
+        if any(e.sim is None for e in self.envs):
+            raise RuntimeError("step: call reset() first")
         actions = np.asarray(actions)
         if actions.shape != (self.num_envs,) + self.single_action_space.shape:
             raise ValueError(f"actions: expected shape {(self.num_envs,) + self.single_action_space.shape}, got {actions.shape}")

@@ -394,3 +394,35 @@ def test_the_readme_api_tour_runs():
     block = text[start + len("```python\n"):text.index("```", start + 10)]
     r = subprocess.run([sys.executable, "-c", block], cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
+
+
+def test_hostile_python_input_is_refused_with_the_field_named():
+    # The model is one scalar of the scene, never pasted text: an injection is an unknown model.
+    with pytest.raises(dronesim.SceneError):
+        envs.HoverEnv(model="crazyflie, position: [5,5,1]}\n  - {name: evil, model: crazyflie").reset(seed=0)
+    for kwargs, field in (({"bounds": float("nan")}, "bounds"), ({"bounds": float("inf")}, "bounds"),
+                          ({"episode_seconds": -1.0}, "episode_seconds"), ({"control_hz": 0}, "control_hz"),
+                          ({"physics_hz": "500"}, "physics_hz"), ({"physics_hz": 500.0}, "physics_hz"),
+                          ({"model": 3}, "model")):
+        with pytest.raises(ValueError, match=field):
+            envs.HoverEnv(**kwargs)
+    with pytest.raises(ValueError, match="seed"):
+        dronesim.Simulation(SCENES / "default.yaml", seed=2**64)
+    with pytest.raises(ValueError, match="text: larger than the 16 MiB limit"):
+        dronesim.Simulation(SCENES / "x.yaml", text="#" * (17 << 20))
+    vec = envs.VectorEnv(envs.HoverEnv, 2)
+    with pytest.raises(RuntimeError, match="reset"):
+        vec.step(np.zeros((2, 4)))
+
+
+def test_a_closed_simulation_refuses_every_command():
+    sim = dronesim.Simulation(SCENES / "default.yaml", overrides=QUIET)
+    sim.step(10)
+    sim.close()
+    for call in (lambda: sim.step(1), lambda: sim.state(), lambda: sim.set_targets(np.zeros((2, 3))),
+                 lambda: sim.push(0, [1, 0, 0], 0.1), lambda: sim.render((32, 32)), lambda: sim.sensors(),
+                 lambda: sim.observe(np.zeros((2, 3)), np.zeros((2, 3)), 1.0, 0.05), lambda: sim.set_target(0, [0, 0, 1]),
+                 lambda: sim.plot("/tmp/x.png")):
+        with pytest.raises(RuntimeError, match="closed"):
+            call()
+    assert sim.close()["scene"] == "default"  # closing again gives the summary again
