@@ -15,6 +15,7 @@
 #include "config/overrides.hpp"
 #include "config/yaml_map.hpp"
 #include "engine/scene.hpp"
+#include "engine/runner.hpp"
 #include "engine/session.hpp"
 #include "engine/tunable.hpp"
 #include "render/gl_context.hpp"
@@ -76,7 +77,12 @@ YAML::Node to_yaml(const py::handle& value) {
 class Simulation {
  public:
   Simulation(const std::string& scene_path, std::optional<std::uint64_t> seed, const py::dict& overrides, const std::string& out_dir,
-             const std::string& text) {
+             const std::string& text, double max_work, double max_memory, double max_output)
+      : telemetry_(!out_dir.empty()) {
+    for (const auto& [name, v] : {std::pair{"max_work", max_work}, {"max_memory", max_memory}, {"max_output", max_output}}) {
+      if (!(v > 0.0) || !std::isfinite(v)) value_error(std::string(name) + ": must be a positive number");
+    }
+    budget_ = {max_work, max_memory, max_output};
     // A scene file, or scene text (then scene_path names it in messages and places it for
     // finding models), and overrides by key path, as `dronesim sweep --set` applies them.
     // Text is held to the limit files are (a 20 MB text was parsed).
@@ -131,16 +137,49 @@ class Simulation {
   void step(long n) {
     if (n < 0) value_error("step: n must not be negative");
     live();
+    within_budget("step", static_cast<double>(n));
     py::gil_scoped_release nogil;
-    for (long k = 0; k < n; ++k) session_->step();
+    for (long k = 0; k < n; ++k) {
+      session_->step();
+      if ((k & kSignalEvery) == kSignalEvery) check_signals();
+    }
   }
 
   long run_until(double t) {
     if (!std::isfinite(t)) value_error("run_until: t must be finite");
     live();
+    const double dt = session_->world().dt();
+    within_budget("run_until", std::max(0.0, std::ceil((t - session_->world().time()) / dt)));
     py::gil_scoped_release nogil;
-    return session_->step_until(t);
+    long taken = 0;
+    while (session_->world().time() < t - 0.5 * dt && session_->step()) {
+      if ((++taken & kSignalEvery) == kSignalEvery) check_signals();
+    }
+    return taken;
   }
+
+  /// The CLI's run budget (ticks as drone-ticks, memory, telemetry bytes) for `more` ticks past
+  /// those taken: a ValueError naming the knob, before any is stepped.
+  void within_budget(const char* what, double more) const {
+    try {
+      dronesim::check_budget(*scene_, dronesim::estimate_cost(*scene_, static_cast<double>(session_->ticks()) + more, telemetry_), budget_);
+    } catch (const dronesim::InputError& e) {
+      std::string m = e.message();
+      for (const auto& [flag, arg] : {std::pair{"--max-work", "max_work="}, {"--max-memory", "max_memory="}, {"--max-output", "max_output="}}) {
+        if (const auto at = m.find(flag); at != std::string::npos) m.replace(at, std::string(flag).size(), std::string("Simulation(..., ") + arg + "...)");
+      }
+      value_error(std::string(what) + ": " + m);
+    }
+  }
+
+  /// Ctrl-C (and any Python signal handler) between ticks: checked every 4096 ticks with the GIL
+  /// taken back, raised as the handler's exception (KeyboardInterrupt).
+  static void check_signals() {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  static constexpr long kSignalEvery = 4095;
+  dronesim::RunBudget budget_;
 
   py::dict state() const {
     live();  // after close(): refused, as step is
@@ -627,6 +666,7 @@ class Simulation {
   std::unique_ptr<dronesim::OnboardCameras> cameras_;  // after gl_, whose context it draws with
   std::unique_ptr<dronesim::Renderer> renderer_;
   bool closed_ = false;
+  bool telemetry_ = false;
   std::string final_summary_;
 };
 
@@ -665,8 +705,11 @@ PYBIND11_MODULE(_core, m) {
   });
 
   py::class_<Simulation>(m, "Simulation")
-      .def(py::init<const std::string&, std::optional<std::uint64_t>, const py::dict&, const std::string&, const std::string&>(),
-           py::arg("scene"), py::arg("seed") = py::none(), py::arg("overrides") = py::dict(), py::arg("out_dir") = "", py::arg("text") = "")
+      .def(py::init<const std::string&, std::optional<std::uint64_t>, const py::dict&, const std::string&, const std::string&, double, double,
+                    double>(),
+           py::arg("scene"), py::arg("seed") = py::none(), py::arg("overrides") = py::dict(), py::arg("out_dir") = "", py::arg("text") = "",
+           py::arg("max_work") = dronesim::RunBudget{}.max_work, py::arg("max_memory") = dronesim::RunBudget{}.max_memory,
+           py::arg("max_output") = dronesim::RunBudget{}.max_output)
       .def_property_readonly("size", &Simulation::size)
       .def_property_readonly("time", &Simulation::time)
       .def_property_readonly("ticks", &Simulation::ticks)
@@ -710,10 +753,15 @@ PYBIND11_MODULE(_core, m) {
     for (Simulation* s : sims) {
       if (!s) value_error("step_many: None in the list");
       s->live();
+      s->within_budget("step_many", static_cast<double>(n));
     }
     py::gil_scoped_release nogil;
+    long taken = 0;
     for (Simulation* s : sims) {
-      for (long k = 0; k < n; ++k) s->session().step();
+      for (long k = 0; k < n; ++k) {
+        s->session().step();
+        if ((++taken & Simulation::kSignalEvery) == Simulation::kSignalEvery) Simulation::check_signals();
+      }
     }
   });
 }

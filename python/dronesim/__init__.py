@@ -16,6 +16,7 @@ body rates in the body frame, rotor speeds in rad/s. Bad scenes and overrides ra
 of the wrong shape, NaN and values out of range raise ValueError.
 """
 import json as _json
+import sys
 
 from . import _core
 from ._core import SceneError, step_many
@@ -24,6 +25,16 @@ __all__ = ["Simulation", "SceneError", "step_many", "envs"]
 
 #: The source tree this module was built from (scenes/, assets/).
 SOURCE_ROOT = _core.source_root
+
+
+def _stop_cleanly_on_sigterm():
+    """SIGTERM, left at its default, kills the interpreter where it stands and leaves the
+    telemetry's .tmp behind; as SystemExit it unwinds, and the uncommitted files are removed.
+    Only where no handler was set, and only from the main thread (where Python allows it)."""
+    import signal
+    import threading
+    if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:
+        signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
 
 
 class Simulation(_core.Simulation):
@@ -37,19 +48,29 @@ class Simulation(_core.Simulation):
         "drones[0].position", "drones[*].controller.type".
     out_dir: also write telemetry.csv and summary.json there (committed by close()), the same
         bytes `dronesim run` writes for the same scene, seed and ticks, and plots.png.
-    text: the scene as YAML text instead of a file.
+    text: the scene as YAML text instead of a file (at most 16 MiB, as files).
+    max_work, max_memory, max_output: the run budget of `dronesim run` (--max-work drone-ticks,
+        --max-memory and --max-output bytes), checked before each step, run_until and step_many
+        for the ticks asked: ValueError past it, before any tick is taken.
+
+    Ctrl-C (SIGINT) raises KeyboardInterrupt within 4096 ticks of a long step; with out_dir,
+    SIGTERM ends the interpreter as SystemExit so that no .tmp is left behind.
 
     Stepping (step, run_until) releases the GIL. Commands (targets, gains, pushes, rotor
     commands) take effect at the next tick boundary, as in the window and in recordings.
     """
 
-    def __init__(self, scene, seed=None, overrides=None, out_dir="", text=""):
+    def __init__(self, scene, seed=None, overrides=None, out_dir="", text="", max_work=1e10, max_memory=4 * 2**30,
+                 max_output=10 * 2**30):
         if seed is not None:
             if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= 2**53:
                 raise ValueError("seed: must be a whole number from 0 to 2^53")
         if not isinstance(text, str):
             raise ValueError("text: expected the scene as a str")
-        super().__init__(str(scene), seed, dict(overrides or {}), str(out_dir), text)
+        super().__init__(str(scene), seed, dict(overrides or {}), str(out_dir), text, float(max_work), float(max_memory),
+                         float(max_output))
+        if out_dir:
+            _stop_cleanly_on_sigterm()
         if self.scripted_inputs:
             import warnings
             warnings.warn(f"{scene}: its {self.scripted_inputs} scripted GUI input events (click, key, set, select) "

@@ -426,3 +426,48 @@ def test_a_closed_simulation_refuses_every_command():
         with pytest.raises(RuntimeError, match="closed"):
             call()
     assert sim.close()["scene"] == "default"  # closing again gives the summary again
+
+
+def test_python_runs_keep_the_run_budget():
+    sim = dronesim.Simulation(SCENES / "default.yaml", overrides=QUIET)
+    for call in (lambda: sim.step(10**12), lambda: sim.run_until(1e12), lambda: sim.run_until(1e300),
+                 lambda: dronesim.step_many([sim], 10**12)):
+        with pytest.raises(ValueError, match="max_work="):
+            call()
+    assert sim.ticks == 0  # refused before any tick
+    small = dronesim.Simulation(SCENES / "default.yaml", overrides=QUIET, max_work=2000)
+    small.step(900)
+    with pytest.raises(ValueError, match="over the limit of 2000"):
+        small.step(200)  # 2 drones x 1100 ticks
+    with pytest.raises(ValueError, match="max_output"):
+        dronesim.Simulation(SCENES / "default.yaml", max_output=0)
+
+
+SIGNALLED = """
+import sys, time
+sys.path.insert(0, {path!r})
+import dronesim
+sim = dronesim.Simulation({scene!r}, out_dir={out!r}, max_work=1e13, max_output=1e15)
+print("stepping", flush=True)
+sim.step(10**9)
+"""
+
+
+@pytest.mark.parametrize("signame", ["SIGINT", "SIGTERM"])
+def test_a_long_python_step_ends_on_a_signal_and_leaves_no_temporary_file(tmp_path, signame):
+    import signal
+    import time
+    code = SIGNALLED.format(path=os.path.dirname(dronesim.__path__[0]), scene=str(SCENES / "default.yaml"), out=str(tmp_path / "o"))
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "stepping"
+    time.sleep(1.0)
+    assert (tmp_path / "o" / "telemetry.csv.tmp").exists()
+    t0 = time.monotonic()
+    p.send_signal(getattr(signal, signame))
+    out, err = p.communicate(timeout=60)
+    assert time.monotonic() - t0 < 30
+    if signame == "SIGINT":
+        assert "KeyboardInterrupt" in err
+    else:
+        assert p.returncode == 128 + signal.SIGTERM, err
+    assert not list((tmp_path / "o").glob("*.tmp"))
