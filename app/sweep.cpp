@@ -1,6 +1,7 @@
 #include "app/sweep.hpp"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -172,6 +173,7 @@ std::string check_metric(const std::string& metric, const std::vector<std::strin
 }
 
 volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_signals = 0;  ///< how many SIGINT / SIGTERM so far
 
 }  // namespace
 
@@ -358,6 +360,16 @@ std::string clock_text(double seconds) {
   return buf;
 }
 
+/// The process exists and has not exited (a zombie waiting for a parent that is gone has).
+bool running(pid_t pid) {
+  if (kill(pid, 0) != 0) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  if (!std::getline(stat, text)) return true;  // no /proc: trust kill
+  const std::size_t close = text.rfind(')');
+  return close == std::string::npos || close + 2 >= text.size() || text[close + 2] != 'Z';
+}
+
 /// Runs GNU parallel over jobs.txt and reports progress from its joblog. Returns its exit status.
 int run_parallel(const fs::path& dir, const Options& opt, const std::string& parallel, std::size_t total) {
   const fs::path joblog = dir / "joblog.txt";
@@ -379,7 +391,10 @@ int run_parallel(const fs::path& dir, const Options& opt, const std::string& par
   argv.push_back(nullptr);
 
   struct sigaction action {};
-  action.sa_handler = [](int sig) { g_stop = sig; };
+  action.sa_handler = [](int sig) {
+    g_stop = sig;
+    g_signals = g_signals + 1;
+  };
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
@@ -387,21 +402,33 @@ int run_parallel(const fs::path& dir, const Options& opt, const std::string& par
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("cannot start GNU parallel");
   if (pid == 0) {
+    // Its own process group: a Ctrl-C at the terminal reaches the sweep, not GNU parallel and
+    // the runs, which would stop half-way; the sweep tells GNU parallel to start no more and
+    // lets the running ones finish. If the sweep itself dies (SIGKILL), GNU parallel is told
+    // the same (SIGHUP: GNU parallel's "complete running jobs but do not start new jobs").
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGHUP);
+    if (getppid() == 1) _exit(127);  // the sweep died before prctl took effect
     const int null = open("/dev/null", O_RDONLY);
     if (null >= 0) dup2(null, STDIN_FILENO);
     execv(argv[0], argv.data());
     _exit(127);
   }
+  // The lock: who runs this sweep's jobs. A --resume while either lives is refused.
+  write_file_atomically((dir / "sweep.lock").string(), std::to_string(getpid()) + "\n" + std::to_string(pid) + "\n");
   const auto start = std::chrono::steady_clock::now();
   const bool tty = isatty(STDERR_FILENO) != 0;
   std::size_t shown = static_cast<std::size_t>(-1);
-  bool forwarded = false;
   int wstatus = 0;
+  int forwarded = 0;
   for (;;) {
     const pid_t w = waitpid(pid, &wstatus, WNOHANG);
-    if (g_stop && !forwarded) {
-      kill(pid, SIGTERM);  // GNU parallel: start no new job, let the running ones finish
-      forwarded = true;
+    if (g_signals > forwarded) {
+      // GNU parallel: SIGHUP starts no new job and lets the running ones finish (its manual,
+      // "Complete running jobs but do not start new jobs"); a second Ctrl-C sends SIGTERM,
+      // which stops those too (their summaries then say interrupted, and they count as failed).
+      kill(pid, g_signals > 1 ? SIGTERM : SIGHUP);
+      forwarded = g_signals;
     }
     const std::map<int, int> now = read_joblog(joblog);
     std::size_t ok = 0, failed = 0;
@@ -422,6 +449,8 @@ int run_parallel(const fs::path& dir, const Options& opt, const std::string& par
     if (w == pid) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
+  std::error_code ec;
+  fs::remove(dir / "sweep.lock", ec);
   if (g_stop) return 128 + g_stop;
   return WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 1;
 }
@@ -483,6 +512,18 @@ int run(const Options& opt) {
   const std::string program = opt.program.empty() ? this_program() : fs::absolute(opt.program).string();
 
   if (opt.resume) {
+    // Not beside a sweep still running there (after a SIGKILL its GNU parallel finishes the
+    // runs in flight): two copies of one run would write one folder.
+    if (std::ifstream lock(dir / "sweep.lock"); lock) {
+      long who = 0;
+      while (lock >> who) {
+        if (who > 0 && running(static_cast<pid_t>(who))) {
+          fail_arg(opt.columns.resume, "--resume",
+                   "a sweep is still running in " + dir.string() + " (pid " + std::to_string(who) + "); wait for it to end, or remove " +
+                       (dir / "sweep.lock").string() + " if that process is not the sweep's");
+        }
+      }
+    }
     // The same sweep, or nothing: a resumed sweep must expand into the variants already there.
     for (const Variant& v : plan.variants) {
       if (read_file(dir / "variants" / (v.id + ".yaml")) != variant_file_text(plan, v)) {
@@ -701,9 +742,15 @@ int gather(const std::string& dir_text, const std::string& metric_arg, bool quie
       try {
         row.summary = nlohmann::json::parse(read_file(summary));
         row.status = "ok";
-        for (const nlohmann::json& d : row.summary.at("drones")) {
+        // A run stopped by a signal wrote complete files up to then: not the run the sweep asked
+        // for. Failed, so that --resume runs it again.
+        if (row.summary.value("interrupted", false)) {
+          row = Row{"failed", "interrupted at t = " + ctrl::format_number(row.summary.value("sim_time_s", 0.0)) + " s (its summary says so)", {}};
+        } else {
+          for (const nlohmann::json& d : row.summary.at("drones")) {
           const std::string name = d.at("name").get<std::string>();
           if (std::find(drones.begin(), drones.end(), name) == drones.end()) drones.push_back(name);
+          }
         }
       } catch (const nlohmann::json::exception& e) {
         row = Row{"failed", std::string("unreadable summary.json: ") + e.what(), {}};

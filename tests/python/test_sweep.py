@@ -101,6 +101,58 @@ def wait_for_lines(path, n, proc, timeout=120):
     raise AssertionError("the sweep made no progress")
 
 
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # A zombie (exited, not yet reaped by its new parent) is gone for our purpose.
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def test_ctrl_c_lets_the_running_runs_finish_and_marks_none_ok_that_was_cut_short(tmp_path):
+    whole = tmp_path / "whole"
+    assert dronesim("sweep", SCENE, *GRID, "--out", str(whole)).returncode == 0
+    out = tmp_path / "stopped"
+    proc = subprocess.Popen([BIN, "sweep", SCENE, *GRID, "--out", str(out), "--jobs", "2"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    wait_for_lines(out / "joblog.txt", 2, proc)
+    os.killpg(proc.pid, signal.SIGINT)  # what a Ctrl-C at the terminal sends to the sweep's group
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err
+    # The runs in flight finished (GNU parallel and its runs are not in the terminal's group):
+    # every summary is a whole run's, and joblog.txt lists each of them.
+    summaries = list((out / "runs").glob("*/summary.json"))
+    assert 2 <= len(summaries) < 12
+    for s in summaries:
+        assert "interrupted" not in json.loads(s.read_text()), s
+    assert len(joblog(out / "joblog.txt")) == len(summaries)
+    rows = read_csv(out / "sweep.csv")
+    assert sum(r["status"] == "ok" for r in rows) == len(summaries)
+    assert not (out / "sweep.lock").exists()
+    r = dronesim("sweep", SCENE, *GRID, "--out", str(out), "--resume")
+    assert r.returncode == 0, r.stderr
+    assert (out / "sweep.csv").read_text() == (whole / "sweep.csv").read_text()
+
+
+def test_a_run_cut_short_is_not_ok(tmp_path):
+    out = tmp_path / "s"
+    assert dronesim("sweep", SCENE, "--set", "world.wind.velocity=[[0,0,0],[1,0,0]]", "--out", str(out)).returncode == 0
+    first = sorted((out / "runs").glob("*/summary.json"))[0]
+    cut = json.loads(first.read_text())
+    cut["interrupted"] = True
+    first.write_text(json.dumps(cut))
+    r = dronesim("sweep", "--gather", str(out))
+    assert r.returncode == 1
+    rows = read_csv(out / "sweep.csv")
+    assert [r["status"] for r in rows] == ["failed", "ok"]
+    assert "interrupted" in rows[0]["error"]
+
+
 def test_killed_sweep_resumes_only_what_is_missing(tmp_path):
     whole = tmp_path / "whole"
     assert dronesim("sweep", SCENE, *GRID, "--out", str(whole)).returncode == 0
@@ -108,8 +160,16 @@ def test_killed_sweep_resumes_only_what_is_missing(tmp_path):
     proc = subprocess.Popen([BIN, "sweep", SCENE, *GRID, "--out", str(out), "--jobs", "1"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     wait_for_lines(out / "joblog.txt", 4, proc)
-    os.killpg(proc.pid, signal.SIGKILL)  # the sweep, GNU parallel and the run in flight: a crash
+    os.killpg(proc.pid, signal.SIGKILL)  # the sweep (GNU parallel runs in its own group): a crash
     proc.wait()
+    # GNU parallel, told by the sweep's death (SIGHUP), finishes the run in flight and starts
+    # no other; until it has, a --resume is refused (two copies of one run would share a folder).
+    lock = [int(p) for p in (out / "sweep.lock").read_text().split()]
+    assert len(lock) == 2 and lock[0] == proc.pid
+    deadline = time.time() + 60
+    while alive(lock[1]) and time.time() < deadline:
+        time.sleep(0.05)
+    assert not alive(lock[1]), "GNU parallel went on after the sweep was killed"
     before = {seq for seq, code in joblog(out / "joblog.txt") if code == 0}
     assert 4 <= len(before) < 12
     r = dronesim("sweep", SCENE, *GRID, "--out", str(out), "--resume")
@@ -118,6 +178,11 @@ def test_killed_sweep_resumes_only_what_is_missing(tmp_path):
     after = [seq for seq, _ in log[len(before):]]
     assert sorted(after) == sorted(set(range(1, 13)) - before)  # only the missing ones ran
     assert (out / "sweep.csv").read_text() == (whole / "sweep.csv").read_text()
+    # Beside a sweep still running there (a live pid in the lock: this test's), refused.
+    (out / "sweep.lock").write_text(f"{os.getpid()}\n")
+    r = dronesim("sweep", SCENE, *GRID, "--out", str(out), "--resume")
+    assert r.returncode == 2 and f"a sweep is still running in {out} (pid {os.getpid()})" in r.stderr, r.stderr
+    (out / "sweep.lock").unlink()
     # A resumed sweep must be the same sweep.
     r = dronesim("sweep", SCENE, "--set", "drones[q].controller.gains.kp=[[9,9,9]]", "--out", str(out), "--resume")
     assert r.returncode == 2 and "--resume" in r.stderr and "differs" in r.stderr
