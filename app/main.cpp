@@ -106,6 +106,12 @@ int run_command(const dronesim::cli::Invocation& inv) {
   // SIGINT / SIGTERM: stop at the next tick, write complete files, exit 128 + signal.
   install_stop_signals();
   opt.interrupted = [] { return g_signal != 0; };
+  // Once the files are in place, a signal ends the process at once: the world's teardown and
+  // the frees need not be waited for.
+  opt.files_written = [] {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  };
   const dronesim::RunSummary s = dronesim::run_scene(scene, opt);
   int crashed = 0;
   for (const auto& d : s.drones) crashed += d.crashed ? 1 : 0;

@@ -105,6 +105,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
   }
   if (options.progress) std::fputc('\n', stderr);
   RunSummary summary = session.finish(stopped);
+  if (options.files_written) options.files_written();
   // What the world refused or noted on the way (a controller kept, plots not drawn): said, not
   // silent, but a few lines however many there were.
   const std::vector<std::string>& notes = session.messages();

@@ -25,6 +25,8 @@ struct RunOptions {
   /// Polled at every tick boundary: when it turns true the run stops there and writes complete
   /// files up to that time, with "interrupted": true in summary.json (SIGINT, SIGTERM).
   std::function<bool()> interrupted;
+  /// Called once the run's files are complete, before the world is torn down.
+  std::function<void()> files_written;
 };
 
 /// What a run may cost before it starts. A run over any limit is refused with the figures
