@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <cmath>
 #include <filesystem>
 #include <regex>
 #include <sstream>
@@ -635,4 +636,16 @@ TEST(Cli, RunDrawsPlotsUnlessToldNotToAndSaysWhenItCannot) {
   EXPECT_EQ(WEXITSTATUS(rc), 0);
   EXPECT_NE(dronesim::test::read_file(dir.str() + "/err.txt").find("plots.png not drawn: gnuplot is not installed"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(out + "/plots.png"));
+}
+
+TEST(Cli, AnalyzeReadsAUrdfModel) {
+  dronesim::test::TempDir dir("cli_urdf");
+  const int rc = std::system((std::string(DRONESIM_BINARY) + " analyze cf2x --json > " + dir.str() + "/a.json").c_str());
+  ASSERT_EQ(WEXITSTATUS(rc), 0);
+  const auto j = nlohmann::json::parse(dronesim::test::read_file(dir.str() + "/a.json"));
+  EXPECT_EQ(j["model"], "cf2x");
+  // sqrt(m g / (4 kf)) in rpm for gym-pybullet-drones' cf2x: 14 475.8 rpm.
+  EXPECT_NEAR(j["hover"]["rotor_speed_rpm"].get<double>(), std::sqrt(0.027 * 9.81 / (4 * 3.16e-10)), 1e-6);
+  const Result by_path = run_cli("analyze " + dronesim::test::source_path("assets/drones/cf2x.urdf"), dir.str());
+  EXPECT_EQ(by_path.status, 0) << by_path.err;
 }
