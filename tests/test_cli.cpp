@@ -649,3 +649,15 @@ TEST(Cli, AnalyzeReadsAUrdfModel) {
   const Result by_path = run_cli("analyze " + dronesim::test::source_path("assets/drones/cf2x.urdf"), dir.str());
   EXPECT_EQ(by_path.status, 0) << by_path.err;
 }
+
+TEST(Cli, RunSaysWhatTheWorldRefusedOnTheWay) {
+  // A scripted LQR redesign with no solution keeps the old controller: said on stderr, not silent.
+  dronesim::test::TempDir dir("cli_notes");
+  const std::string scene = dir.write("kept.yaml",
+                                      "name: kept\nduration: 1\ndrones:\n  - {name: d0, model: seed_quad, position: [0, 0, 1], "
+                                      "controller: {type: lqr}}\nevents:\n  - {t: 0.5, set: {drone: d0, field: lqr.q, value: "
+                                      "[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]}}\n");
+  const Result r = run_cli("run " + scene + " --out " + dir.str() + "/out", dir.str());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("dronesim: d0: controller kept: LQR: no stabilizing Riccati solution"), std::string::npos) << r.err;
+}
