@@ -135,9 +135,9 @@ std::string csv_field(const std::string& s) {
 
 /// A number exactly as it round-trips (shortest form).
 std::string exact(double v) {
-  char buf[32];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return ec == std::errc() ? std::string(buf, end) : "nan";
+  std::string s;
+  append_number(s, v);
+  return s;
 }
 
 std::string json_cell(const nlohmann::json& v) {

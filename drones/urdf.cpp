@@ -21,8 +21,7 @@ namespace dronesim {
 
 namespace {
 
-constexpr std::uintmax_t kMaxFileBytes = 16u << 20;  ///< a URDF of a quadrotor is a few kB
-constexpr std::size_t kMaxLinks = 1000;              ///< ...and has a handful of links
+constexpr std::size_t kMaxLinks = 1000;  ///< a quadrotor's URDF has a handful of links
 /// gym-pybullet-drones' rotor speeds are RPM: per RPM^2 -> per (rad/s)^2.
 constexpr double kRpmPerRadS = 60.0 / (2.0 * std::numbers::pi);
 
@@ -147,10 +146,9 @@ ctrl::ControllerConfig scaled_controller(const QuadrotorModel& q, const std::str
 QuadrotorModel load_urdf_model(const std::string& path) {
   namespace fs = std::filesystem;
   const Reader r(path);
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path, 1, 1, "model", "cannot read the file (no such regular file)");
-  if (fs::file_size(path, ec) > kMaxFileBytes) throw InputError(path, 1, 1, "model", "larger than 16 MiB: not a quadrotor's URDF");
+  check_input_file(path, kMaxInputBytes);  // not a device or pipe, not over the limit
   std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 1, 1, "model", "cannot read the file");
   std::stringstream text;
   text << in.rdbuf();
   const std::string xml = text.str();

@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +12,7 @@
 #include <set>
 
 #include "config/assets.hpp"
+#include "engine/telemetry.hpp"
 #include "engine/world.hpp"
 
 namespace dronesim {
@@ -22,11 +22,12 @@ namespace {
 constexpr int kPerDroneColumns = 13;  ///< x y z, x_ref y_ref z_ref, att_err, thrust, w1..w4, crashed
 constexpr int kSwarmColumns = 7;      ///< worst, median error; closest; crashed; rotor min, median, max
 
+/// gnuplot's missing value for what is not a number (no pair near, no drone flying).
 std::string number(double v) {
   if (!std::isfinite(v)) return "NaN";
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  std::string s;
+  append_number(s, v);
+  return s;
 }
 
 std::string hex_colour(const Eigen::Vector3d& c) {

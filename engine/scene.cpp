@@ -46,7 +46,7 @@ constexpr double kMaxCoordinate = 1e6;  ///< m: where a drone may start, on each
 constexpr std::size_t kMaxEvents = 100000;
 /// A path's waypoints, each: its minimum-snap solve is linear in them (about 50 us each).
 constexpr std::size_t kMaxPathWaypoints = 20000;
-/// ...and all the paths of one scene file together (a group's drones each solve their own copy).
+/// ...and all the paths of one scene file together (a group's shared path counts once).
 constexpr long kMaxSceneWaypoints = 100000;
 /// The waypoints solved so far while one scene file loads (none outside load_scene).
 thread_local long* g_scene_waypoints = nullptr;
@@ -485,12 +485,12 @@ void read_group(const YamlMap& g, const std::string& path, Scene& s, SharedParts
   for (const char* k : {"model", "controller", "trajectory", "color", "yaw", "ground_effect", "rotor_speed", "sensors"}) {
     if (g.has(k)) shared[k] = g.get(k);
   }
-  // A shared path goes through the same waypoints whatever the drone's slot: it is solved once
-  // for the group (100 drones on a 60-point path loaded in 16 s when each solved its own).
   // Where each shared key stands in the file (the drones' copies of them have no place).
   auto origins = std::make_shared<YamlMap::Origins>();
   origins->group = g.node().Mark();
   for (const auto& kv : shared) origins->keys[kv.first.Scalar()] = g.get(kv.first.Scalar()).Mark();
+  // A shared path goes through the same waypoints whatever the drone's slot: it is solved once
+  // for the group (100 drones on a 60-point path loaded in 16 s when each solved its own).
   std::optional<TrajectoryDesc> shared_path;
   if (g.has("trajectory") && g.get("trajectory").IsMap() && g.get("trajectory")["type"] &&
       g.get("trajectory")["type"].IsScalar() && g.get("trajectory")["type"].Scalar() == "path") {

@@ -1,12 +1,12 @@
 #include "engine/sensors.hpp"
 
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
+#include "engine/telemetry.hpp"
 #include "engine/world.hpp"
 
 namespace dronesim {
@@ -18,12 +18,6 @@ std::FILE* open_or_throw(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   return f;
-}
-
-void put(std::string& out, double v) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, res.ptr);
 }
 
 /// The stream number of sensor k of drone i (drones' gust streams are 1 + i).
@@ -166,9 +160,9 @@ void SensorSystem::take(const World& world, SensorReading& r) {
       r.range = r.hit ? s.min_range + hit->distance : s.max_range;
       if (r.hit && s.noise_std > 0.0) r.range = std::clamp(r.range + s.noise_std * standard_normal(r.rng), 0.0, s.max_range);
       if (ranges_) {
-        put(buffer_, r.t);
+        append_number(buffer_, r.t);
         buffer_ += ',' + drone_name + ',' + s.name + ',';
-        put(buffer_, r.range);
+        append_number(buffer_, r.range);
         buffer_ += '\n';
         std::fwrite(buffer_.data(), 1, buffer_.size(), ranges_);
       }
@@ -220,15 +214,15 @@ void SensorSystem::take(const World& world, SensorReading& r) {
       for (int a = 0; a < 3; ++a) r.accel[a] = f_S[a] + r.accel_bias[a] + s.accel_noise_density * std::sqrt(f) * standard_normal(r.rng);
       for (int a = 0; a < 3; ++a) r.gyro[a] = w_S[a] + r.gyro_bias[a] + s.gyro_noise_density * std::sqrt(f) * standard_normal(r.rng);
       if (imu_) {
-        put(buffer_, r.t);
+        append_number(buffer_, r.t);
         buffer_ += ',' + drone_name + ',' + s.name;
         for (int a = 0; a < 3; ++a) {
           buffer_ += ',';
-          put(buffer_, r.accel[a]);
+          append_number(buffer_, r.accel[a]);
         }
         for (int a = 0; a < 3; ++a) {
           buffer_ += ',';
-          put(buffer_, r.gyro[a]);
+          append_number(buffer_, r.gyro[a]);
         }
         buffer_ += '\n';
         std::fwrite(buffer_.data(), 1, buffer_.size(), imu_);

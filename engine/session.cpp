@@ -179,17 +179,17 @@ std::string Session::write_plots(const std::string& path) const {
   const fs::path target = fs::absolute(path);
   const std::string dir = target.parent_path().string();
   const std::string png = target.filename().string() + ".tmp";
-  const std::string script = "." + target.filename().string() + ".gp.tmp";
+  std::string script;  // DIR/.NAME.gp.tmp, removed once drawn
   try {
-    write_file_atomically(dir + "/" + script,
-                          plots_.script(*world_, scene_->name + ": " + std::to_string(world_->size()) + " drone" +
-                                                     (world_->size() == 1 ? "" : "s") + ", seed " + std::to_string(seed_),
-                                                 png));
+    script = write_temporary(dir + "/." + target.filename().string() + ".gp",
+                             plots_.script(*world_, scene_->name + ": " + std::to_string(world_->size()) + " drone" +
+                                                        (world_->size() == 1 ? "" : "s") + ", seed " + std::to_string(seed_),
+                                                    png));
   } catch (const std::exception& e) {
     return e.what();
   }
-  std::string why = run_gnuplot(dir, script, "");
-  std::remove((dir + "/" + script).c_str());
+  std::string why = run_gnuplot(dir, fs::path(script).filename().string(), "");
+  std::remove(script.c_str());
   if (why.empty() && std::rename((dir + "/" + png).c_str(), target.c_str()) != 0) why = std::string("cannot write ") + path + ": " + std::strerror(errno);
   if (!why.empty()) std::remove((dir + "/" + png).c_str());
   return why;

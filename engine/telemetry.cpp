@@ -28,10 +28,14 @@ TelemetryWriter::~TelemetryWriter() {
   }
 }
 
-void TelemetryWriter::put(double v) {
+void append_number(std::string& out, double v) {
   char buf[32];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  buffer_.append(buf, res.ptr);
+  out.append(buf, res.ptr);
+}
+
+void TelemetryWriter::put(double v) {
+  append_number(buffer_, v);
   buffer_ += ',';
 }
 

@@ -42,6 +42,10 @@ class TelemetryWriter {
   std::string buffer_;
 };
 
+/// Appends v in its shortest round-trip form (std::to_chars): every number the output files hold,
+/// so identical runs give identical bytes.
+void append_number(std::string& out, double v);
+
 /// Writes `text` to path + ".tmp" and renames it onto path.
 void write_file_atomically(const std::string& path, const std::string& text);
 /// The run's output folder `dir`, made with its parents and checked before any work is done: a
