@@ -24,11 +24,44 @@ Quadrotor::Quadrotor(const QuadrotorModel& model, const Airframe& airframe, cons
   body_->setLinearVelocity(to_bt(init.v_W));
   body_->setAngularVelocity(to_bt(init.q_WB.normalized() * init.w_B));
 
-  motor_alpha_ = model.motor_tau > 0.0 ? 1.0 - std::exp(-physics_dt / model.motor_tau) : 1.0;
-  motor_mean_ = model.motor_tau > 0.0 ? model.motor_tau / physics_dt * motor_alpha_ : 0.0;
+  set_motor_lag();
   q_ref_ = init.q_WB.normalized();
   const double w0 = init.rotor_speed < 0.0 ? model.hover_speed() : init.rotor_speed;
   set_rotor_speeds(Eigen::Vector4d::Constant(std::clamp(w0, model.w_min, model.w_max)));
+}
+
+void Quadrotor::set_motor_lag() {
+  // One exp per drone and model, not per rotor per step.
+  const double tau = model_->motor_tau;
+  motor_alpha_ = tau > 0.0 ? 1.0 - std::exp(-dt_ / tau) : 1.0;
+  motor_mean_ = tau > 0.0 ? tau / dt_ * motor_alpha_ : 0.0;
+}
+
+void Quadrotor::reset(const InitialState& init) {
+  const Eigen::Quaterniond q = init.q_WB.normalized();
+  const btTransform T(to_bt(q), to_bt(init.p_W));
+  body_->setWorldTransform(T);
+  body_->setInterpolationWorldTransform(T);
+  body_->setLinearVelocity(to_bt(init.v_W));
+  body_->setAngularVelocity(to_bt(q * init.w_B));
+  body_->setInterpolationLinearVelocity(to_bt(init.v_W));
+  body_->setInterpolationAngularVelocity(to_bt(q * init.w_B));
+  body_->clearForces();
+  q_ref_ = q;
+  last_w_B_.setZero();
+  has_last_w_B_ = false;
+  angles_.setZero();
+  thrust_factor_.setOnes();
+  stuck_.setConstant(-1.0);
+  const double w0 = init.rotor_speed < 0.0 ? model_->hover_speed() : init.rotor_speed;
+  set_rotor_speeds(Eigen::Vector4d::Constant(std::clamp(w0, model_->w_min, model_->w_max)));
+}
+
+void Quadrotor::set_plant(const QuadrotorModel& plant) {
+  model_ = &plant;
+  body_->setMassProps(plant.mass, to_bt(plant.inertia));
+  body_->updateInertiaTensor();
+  set_motor_lag();
 }
 
 ctrl::State Quadrotor::state() const {

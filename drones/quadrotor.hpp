@@ -87,6 +87,13 @@ class Quadrotor {
     w_dot_.setZero();
   }
 
+  /// Back to `init` in place (a reset without rebuilding the body): pose, velocities, motors at
+  /// init.rotor_speed (< 0: hover), propeller angles, faults cleared, forces cleared.
+  void reset(const InitialState& init);
+  /// The parameters the body flies with from now on (domain randomisation: mass, inertia,
+  /// thrust and torque constants, drag, motor lag), while its controller and mixer keep the
+  /// nominal model's. `plant` must outlive the drone or the next set_plant.
+  void set_plant(const QuadrotorModel& plant);
   /// Advances the motors by one physics step.
   void update_motors();
   /// Puts this step's rotor, drag and external forces on the body (call once per step).
@@ -97,6 +104,8 @@ class Quadrotor {
   const Eigen::Vector4d& rotor_angles() const { return angles_; }
 
  private:
+  void set_motor_lag();  ///< motor_alpha_ and motor_mean_ from the model's tau
+
   const QuadrotorModel* model_;                              ///< parameters (owned by the scene)
   const Mixer* mixer_;                                       ///< allocation for this airframe (shared)
   std::unique_ptr<btRigidBody> body_;                        ///< the rigid body

@@ -209,6 +209,75 @@ void World::reset() {
   for (std::size_t i = 0; i < drones_.size(); ++i) set_controller(i, configs[i]);
 }
 
+void World::restart(const std::vector<InitialState>& starts, std::uint64_t seed) {
+  const Scene& scene = *scene_;
+  seed_ = seed;
+  tick_ = 0;
+  next_event_ = 0;
+  wind_desc_ = scene.world.wind;
+  wind_ = wind_desc_.velocity;
+  gust_.setZero();
+  front_dir_.setZero();
+  rng_.seed(seed_);
+  last_touch_.clear();
+  last_obstacle_touch_.clear();
+  v_before_.clear();
+  w_before_.clear();
+  btOverlappingPairCache* pairs = dynamics_->getBroadphase()->getOverlappingPairCache();
+  for (std::size_t i = 0; i < drones_.size(); ++i) {
+    DroneRuntime& r = drones_[i];
+    const DroneDesc& d = *r.desc;
+    btRigidBody& body = r.quad->body();
+    if (r.in_world) {
+      // The pairs (and their contact manifolds, warm-start impulses) of the last episode go.
+      pairs->cleanProxyFromPairs(body.getBroadphaseHandle(), dispatcher_.get());
+    }
+    InitialState init = starts[i];
+    if (init.rotor_speed < 0.0) init.rotor_speed = r.quad->model().hover_speed(scene.world.gravity);
+    r.quad->reset(init);
+    if (!r.in_world) {
+      dynamics_->addRigidBody(&body);
+      r.in_world = true;
+    } else {
+      dynamics_->updateSingleAabb(&body);
+    }
+    r.controller->reset();
+    r.setpoint = ctrl::Setpoint{};
+    r.setpoint.p_W = d.target;
+    r.setpoint.yaw = d.yaw;
+    r.trajectory = d.trajectory;
+    if (r.trajectory && r.trajectory->yaw) r.setpoint.yaw = *r.trajectory->yaw;
+    r.last_wrench = ctrl::Wrench{};
+    r.last_saturated = false;
+    r.push_force.setZero();
+    r.push_until_tick = -1;
+    r.crashed = false;
+    r.crash_reason.clear();
+    r.crash_time = -1.0;
+    r.collisions = 0;
+    r.waypoints.clear();
+    r.target_changed_at = 0.0;
+    r.position_at_change = init.p_W;
+    r.air_W = wind_;
+    r.obstacle_collisions = 0;
+    r.first_obstacle.clear();
+    r.first_obstacle_time = -1.0;
+    if (wind_desc_.dryden.enabled) start_dryden(r, i);
+  }
+}
+
+void World::set_setpoint(std::size_t i, const ctrl::Setpoint& setpoint) {
+  DroneRuntime& d = drones_[i];
+  d.waypoints.clear();
+  d.trajectory.reset();
+  const bool moved = setpoint.p_W != d.setpoint.p_W;
+  d.setpoint = setpoint;
+  if (moved) {
+    d.target_changed_at = time();
+    d.position_at_change = d.quad->state().p_W;
+  }
+}
+
 void World::set_trajectory(std::size_t i, const TrajectoryDesc& trajectory) {
   DroneRuntime& d = drones_[i];
   d.waypoints.clear();

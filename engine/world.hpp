@@ -133,6 +133,19 @@ class World {
   /// Back to the scene's initial state and seed, keeping each drone's current controller
   /// configuration (tuned gains survive a reset, as in a person's tuning session).
   void reset();
+  /// Back to tick 0 in place, for learning environments (no rebuild, no allocation): drone i
+  /// starts at starts[i] with its scene target, controller state reset (configuration kept),
+  /// motors as starts[i].rotor_speed says, crash and contact records cleared, wind back to the
+  /// scene's, and `seed` driving the turbulence from now on. Obstacles stay as they are (a
+  /// caller that moved them places them again); Bullet's cached contacts are dropped, so the
+  /// episode that follows does not depend on the one before.
+  void restart(const std::vector<InitialState>& starts, std::uint64_t seed);
+  /// Drone i's whole reference (position, velocity, acceleration, yaw) from the next tick, its
+  /// waypoints and trajectory dropped.
+  void set_setpoint(std::size_t i, const ctrl::Setpoint& setpoint);
+  /// The parameters drone i's body flies with (Quadrotor::set_plant); `plant` must outlive
+  /// the world or the next call. Its controller keeps the scene's model.
+  void set_plant(std::size_t i, const QuadrotorModel& plant) { drones_[i].quad->set_plant(plant); }
 
   static constexpr double kWaypointRadius = 0.1;  ///< m
 

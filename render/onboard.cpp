@@ -87,8 +87,7 @@ Renderer& OnboardCameras::renderer(int width, int height) {
   return *r;
 }
 
-void OnboardCameras::after_tick(const Session& session) {
-  const World& w = session.world();
+void OnboardCameras::sample(const World& w) {
   std::optional<Snapshot> snap;  // taken once for every camera due now
   for (CameraImage& img : images_) {
     if (w.tick() < sample_tick(*img.desc, img.samples, w.scene().world.physics_hz) || !w.drone(img.drone).in_world) continue;
@@ -181,7 +180,7 @@ void OnboardCameras::save(const CameraImage& img) const {
   }
 }
 
-void OnboardCameras::restart(const Session&) {
+void OnboardCameras::restart(const World&) {
   for (CameraImage& img : images_) {
     img.t = -1.0;
     img.samples = 0;

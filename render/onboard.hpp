@@ -80,8 +80,12 @@ class OnboardCameras final : public TickObserver {
   /// Whether the scene has any camera sensor.
   static bool needed(const Scene& scene);
 
-  void after_tick(const Session& session) override;
-  void restart(const Session& session) override;
+  void after_tick(const Session& session) override { sample(session.world()); }
+  void restart(const Session& session) override { restart(session.world()); }
+  /// The cameras due at the world's tick draw (also without a Session: the learning
+  /// environments' worlds); restart: none has drawn yet.
+  void sample(const World& world);
+  void restart(const World& world);
   void commit() override;
 
   const std::vector<CameraImage>& images() const { return images_; }
