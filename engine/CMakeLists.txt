@@ -20,6 +20,7 @@ add_library(dronesim_engine
   dryden.cpp
   sensors.cpp
   ray_cast.cpp
+  env_core.cpp
 )
 target_include_directories(dronesim_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/dronesim>)
 target_compile_definitions(dronesim_engine PRIVATE DRONESIM_SOURCE_ROOT="${DRONESIM_SOURCE_ROOT}")

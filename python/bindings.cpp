@@ -14,6 +14,7 @@
 
 #include "config/overrides.hpp"
 #include "config/yaml_map.hpp"
+#include "engine/env_core.hpp"
 #include "engine/scene.hpp"
 #include "engine/runner.hpp"
 #include "engine/session.hpp"
@@ -72,6 +73,53 @@ YAML::Node to_yaml(const py::handle& value) {
     value_error(std::string("not representable in a scene: ") + e.what());
   }
   return YAML::Load(text);
+}
+
+/// The latest reading of every ray-cast sensor and IMU of `world`: {drone: {sensor: {...}}}, numpy
+/// arrays. range: {"t", "range", "hit"}; lidar: {"t", "points" (n, 3) float32 in the sensor frame,
+/// "ranges" (channels, points_per_channel) float32, max_range on a miss}; imu: {"t", "accel" (3,),
+/// "gyro" (3,), "imu" (6,) float64}. Before a sensor's first sample, t is -1.
+py::dict sensor_readings(const dronesim::World& world, const dronesim::SensorSystem* system) {
+  py::dict out;
+  for (std::size_t i = 0; i < world.size(); ++i) out[py::str(world.drone(i).desc->name)] = py::dict();
+  const std::vector<dronesim::SensorReading> none;
+  for (const dronesim::SensorReading& r : system ? system->readings() : none) {
+    py::dict d;
+    d["t"] = r.t;
+    d["type"] = dronesim::to_string(r.desc->type);
+    switch (r.desc->type) {
+      case dronesim::SensorDesc::Type::range:
+        d["range"] = r.range;
+        d["hit"] = r.hit;
+        break;
+      case dronesim::SensorDesc::Type::lidar: {
+        py::array_t<float> pts({static_cast<py::ssize_t>(r.points.size() / 3), py::ssize_t{3}});
+        std::copy(r.points.begin(), r.points.end(), pts.mutable_data());
+        py::array_t<float> ranges({static_cast<py::ssize_t>(r.desc->channels), static_cast<py::ssize_t>(r.desc->points_per_channel)});
+        if (r.ranges.empty())
+          std::fill(ranges.mutable_data(), ranges.mutable_data() + ranges.size(), static_cast<float>(r.desc->max_range));
+        else std::copy(r.ranges.begin(), r.ranges.end(), ranges.mutable_data());
+        d["points"] = pts;
+        d["ranges"] = ranges;
+        break;
+      }
+      case dronesim::SensorDesc::Type::imu: {
+        py::array_t<double> accel(3), gyro(3), imu(6);
+        for (int k = 0; k < 3; ++k) {
+          accel.mutable_at(k) = imu.mutable_at(k) = r.accel[k];
+          gyro.mutable_at(k) = imu.mutable_at(3 + k) = r.gyro[k];
+        }
+        d["accel"] = accel;
+        d["gyro"] = gyro;
+        d["imu"] = imu;
+        break;
+      }
+      case dronesim::SensorDesc::Type::camera:
+        break;
+    }
+    out[py::str(world.drone(r.drone).desc->name)][py::str(r.desc->name)] = d;
+  }
+  return out;
 }
 
 class Simulation {
@@ -233,46 +281,8 @@ class Simulation {
   /// "accel" (3,), "gyro" (3,), "imu" (6,) float64}. Before a sensor's first sample, t is -1.
   py::dict sensors() const {
     live();  // after close(): refused, as step is
-    py::dict out;
     const dronesim::World& world = session_->world();
-    for (std::size_t i = 0; i < world.size(); ++i) out[py::str(world.drone(i).desc->name)] = py::dict();
-    const std::vector<dronesim::SensorReading> none;
-    for (const dronesim::SensorReading& r : session_->sensors() ? session_->sensors()->readings() : none) {
-      py::dict d;
-      d["t"] = r.t;
-      d["type"] = dronesim::to_string(r.desc->type);
-      switch (r.desc->type) {
-        case dronesim::SensorDesc::Type::range:
-          d["range"] = r.range;
-          d["hit"] = r.hit;
-          break;
-        case dronesim::SensorDesc::Type::lidar: {
-          py::array_t<float> pts({static_cast<py::ssize_t>(r.points.size() / 3), py::ssize_t{3}});
-          std::copy(r.points.begin(), r.points.end(), pts.mutable_data());
-          py::array_t<float> ranges({static_cast<py::ssize_t>(r.desc->channels), static_cast<py::ssize_t>(r.desc->points_per_channel)});
-          if (r.ranges.empty())
-            std::fill(ranges.mutable_data(), ranges.mutable_data() + ranges.size(), static_cast<float>(r.desc->max_range));
-          else std::copy(r.ranges.begin(), r.ranges.end(), ranges.mutable_data());
-          d["points"] = pts;
-          d["ranges"] = ranges;
-          break;
-        }
-        case dronesim::SensorDesc::Type::imu: {
-          py::array_t<double> accel(3), gyro(3), imu(6);
-          for (int k = 0; k < 3; ++k) {
-            accel.mutable_at(k) = imu.mutable_at(k) = r.accel[k];
-            gyro.mutable_at(k) = imu.mutable_at(3 + k) = r.gyro[k];
-          }
-          d["accel"] = accel;
-          d["gyro"] = gyro;
-          d["imu"] = imu;
-          break;
-        }
-        case dronesim::SensorDesc::Type::camera:
-          break;
-      }
-      out[py::str(world.drone(r.drone).desc->name)][py::str(r.desc->name)] = d;
-    }
+    py::dict out = sensor_readings(world, session_->sensors());
     if (cameras_) {
       for (const dronesim::CameraImage& img : cameras_->images())
         out[py::str(world.drone(img.drone).desc->name)][py::str(img.desc->name)] = images(img);
@@ -670,6 +680,367 @@ class Simulation {
   std::string final_summary_;
 };
 
+
+/// The learning environments' batched core (engine/env_core.hpp) with numpy in and out: M worlds
+/// of one scene, stepped and reset together with the GIL released.
+class EnvBatch {
+ public:
+  EnvBatch(const std::string& scene_name, const std::string& text, std::size_t worlds, const py::dict& task, unsigned threads) {
+    if (text.size() > dronesim::kMaxInputBytes) value_error("text: larger than the 16 MiB limit for scenes");
+    if (worlds < 1 || worlds > 100000) value_error("num_envs: expected a whole number from 1 to 100000");
+    if (threads < 1 || threads > 256) value_error("threads: expected 1 to 256");
+    scene_ = std::make_unique<dronesim::Scene>(dronesim::load_scene(YAML::Load(text), scene_name));
+    dronesim::EnvTask t = parse_task(task);
+    try {
+      core_ = std::make_unique<dronesim::EnvBatch>(*scene_, t, worlds, threads);
+    } catch (const std::invalid_argument& e) {
+      value_error(e.what());
+    }
+    if (dronesim::OnboardCameras::needed(*scene_)) {
+      // Cameras draw with one GL context on the calling thread: the worlds are stepped there too.
+      if (core_->threads() > 1) value_error("threads: camera observations need threads=1");
+      gl_ = std::make_unique<dronesim::HeadlessGl>();
+      for (std::size_t m = 0; m < worlds; ++m)
+        cameras_.push_back(std::make_unique<dronesim::OnboardCameras>(*scene_, dronesim::OnboardCameras::Options{"", false}, false));
+    }
+  }
+
+  /// Task keys that keep the sizes (spreads, randomisation, disturbances, rewards, bounds) for
+  /// the resets and steps from now on.
+  void configure(const py::dict& task) {
+    const dronesim::EnvTask t = parse_task(task, core_->task());
+    if (t.action != core_->task().action || t.observation_size() != core_->task().observation_size())
+      value_error("configure: the action and the observation's parts are fixed when the environment is made");
+    if (const std::string why = dronesim::check_task(t, *scene_); !why.empty()) value_error(why);
+    core_->set_task(t);
+  }
+
+  static dronesim::EnvTask parse_task(const py::dict& task, dronesim::EnvTask t = {}) {
+    const auto number = [](const py::handle& v, const std::string& k) {
+      if (py::isinstance<py::bool_>(v) || !(py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v) || py::hasattr(v, "__float__")))
+        value_error(k + ": expected a number");
+      const double x = v.cast<double>();
+      if (!std::isfinite(x)) value_error(k + ": expected a finite number");
+      return x;
+    };
+    const auto whole = [&](const py::handle& v, const std::string& k) {
+      const double x = number(v, k);
+      if (x != std::floor(x) || std::abs(x) > 1e15) value_error(k + ": expected a whole number");
+      return static_cast<long>(x);
+    };
+    for (const auto& [key, v] : task) {
+      const std::string k = py::str(key);
+      if (k == "action") {
+        const std::string a = py::str(v);
+        const std::pair<const char*, dronesim::EnvTask::Action> kinds[] = {{"rotors", dronesim::EnvTask::Action::rotors},
+                                                                          {"thrust", dronesim::EnvTask::Action::thrust},
+                                                                          {"ctbr", dronesim::EnvTask::Action::ctbr},
+                                                                          {"target", dronesim::EnvTask::Action::target},
+                                                                          {"velocity", dronesim::EnvTask::Action::velocity}};
+        bool found = false;
+        for (const auto& [name, kind] : kinds) {
+          if (a == name) t.action = kind, found = true;
+        }
+        if (!found) value_error("action: expected rotors, thrust, ctbr, target or velocity, got '" + a + "'");
+      } else if (k == "autoreset") {
+        const std::string a = py::str(v);
+        if (a == "next_step") t.autoreset = dronesim::EnvTask::Autoreset::next_step;
+        else if (a == "same_step") t.autoreset = dronesim::EnvTask::Autoreset::same_step;
+        else if (a == "disabled") t.autoreset = dronesim::EnvTask::Autoreset::disabled;
+        else value_error("autoreset: expected next_step, same_step or disabled");
+      } else if (k == "ticks_per_step") t.ticks_per_step = whole(v, k);
+      else if (k == "max_steps") t.max_steps = whole(v, k);
+      else if (k == "action_history") t.action_history = static_cast<int>(whole(v, k));
+      else if (k == "neighbours") t.neighbours = static_cast<int>(whole(v, k));
+      else if (k == "observe_rotors") t.observe_rotors = v.cast<bool>();
+      else if (k == "any_done") t.any_done = v.cast<bool>();
+      else if (k == "goal_offset" || k == "goal_box") (k == "goal_offset" ? t.goal_offset : t.goal_box) = vec3(v, k.c_str());
+      else if (k == "reward") {
+        for (const auto& [wk, wv] : v.cast<py::dict>()) {
+          const std::string n = py::str(wk);
+          double* f = n == "alive"         ? &t.reward.alive
+                      : n == "dist"        ? &t.reward.dist
+                      : n == "dist_scale"  ? &t.reward.dist_scale
+                      : n == "rates"       ? &t.reward.rates
+                      : n == "rates_scale" ? &t.reward.rates_scale
+                      : n == "action"      ? &t.reward.action
+                      : n == "progress"    ? &t.reward.progress
+                      : n == "goal"        ? &t.reward.goal
+                      : n == "goal_radius" ? &t.reward.goal_radius
+                      : n == "crash"       ? &t.reward.crash
+                      : n == "collision"   ? &t.reward.collision
+                                           : nullptr;
+          if (!f) value_error("reward: unknown weight '" + n + "' (alive, dist, dist_scale, rates, rates_scale, action, progress, goal, goal_radius, crash, collision)");
+          *f = number(wv, "reward." + n);
+        }
+      } else {
+        double* f = k == "bounds"               ? &t.bounds
+                    : k == "floor"              ? &t.floor
+                    : k == "reach"              ? &t.reach
+                    : k == "max_speed"          ? &t.max_speed
+                    : k == "start_position"     ? &t.start_position
+                    : k == "start_velocity"     ? &t.start_velocity
+                    : k == "start_attitude"     ? &t.start_attitude
+                    : k == "start_rates"        ? &t.start_rates
+                    : k == "mass"               ? &t.mass
+                    : k == "inertia"            ? &t.inertia
+                    : k == "thrust_coefficient" ? &t.thrust_coefficient
+                    : k == "torque_coefficient" ? &t.torque_coefficient
+                    : k == "motor_tau"          ? &t.motor_tau
+                    : k == "drag"               ? &t.drag
+                    : k == "wind"               ? &t.wind
+                    : k == "push_probability"   ? &t.push_probability
+                    : k == "push_force"         ? &t.push_force
+                    : k == "push_duration"      ? &t.push_duration
+                                                : nullptr;
+        if (!f) value_error("task: unknown key '" + k + "'");
+        *f = number(v, k);
+      }
+    }
+    return t;
+  }
+
+  py::array obs_array(const std::vector<float>& v) const {
+    const auto M = static_cast<py::ssize_t>(core_->worlds()), N = static_cast<py::ssize_t>(core_->drones()),
+               D = static_cast<py::ssize_t>(core_->task().observation_size());
+    return py::array_t<float>({M, N, D}, v.data());
+  }
+  template <typename T, typename Out = T>
+  py::array per_drone(const std::vector<T>& v) const {
+    const auto M = static_cast<py::ssize_t>(core_->worlds()), N = static_cast<py::ssize_t>(core_->drones());
+    py::array_t<Out> a({M, N});
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+  }
+  template <typename T, typename Out = T>
+  py::array per_world(const std::vector<T>& v) const {
+    py::array_t<Out> a(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+  }
+
+  /// Resets the worlds in `mask` (None: all), world m from seeds[m] when it is not None.
+  py::array reset(const py::object& seeds, const py::object& mask) {
+    const std::size_t M = core_->worlds();
+    std::vector<char> m, has(M, 0);
+    std::vector<std::uint64_t> s(M, 0);
+    if (!mask.is_none()) {
+      const auto a = py::array_t<bool, py::array::c_style | py::array::forcecast>::ensure(mask);
+      if (!a || a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != M) value_error("reset: mask must have one entry per world");
+      m.assign(a.data(), a.data() + M);
+    }
+    if (!seeds.is_none()) {
+      const py::list l = seeds.cast<py::list>();
+      if (l.size() != M) value_error("reset: seeds must have one entry per world");
+      for (std::size_t k = 0; k < M; ++k) {
+        if (l[k].is_none()) continue;
+        if (py::isinstance<py::bool_>(l[k]) || !py::isinstance<py::int_>(l[k])) value_error("seed: must be a whole number from 0 to 2^64-1");
+        try {
+          s[k] = l[k].cast<std::uint64_t>();
+        } catch (const py::cast_error&) {
+          value_error("seed: must be a whole number from 0 to 2^64-1");
+        }
+        has[k] = 1;
+      }
+    }
+    {
+      py::gil_scoped_release nogil;
+      core_->reset(m, s, has);
+    }
+    for (std::size_t k = 0; k < cameras_.size(); ++k) {
+      if (m.empty() || m[k]) cameras_[k]->restart(core_->world(k));
+    }
+    sample_cameras();
+    return obs_array(core_->obs);
+  }
+
+  void sample_cameras() {
+    for (std::size_t k = 0; k < cameras_.size(); ++k) cameras_[k]->sample(core_->world(k));
+  }
+
+  /// One step of every world: actions (M, N, k) float32 (finite; clipped to [-1, 1] in C++).
+  /// Returns obs (M, N, D), reward (M, N), terminated (M, N), truncated (M, N), and per world
+  /// terminated, truncated and whether this call reset it (next-step autoreset).
+  py::tuple step(const py::handle& actions) {
+    const auto M = static_cast<py::ssize_t>(core_->worlds()), N = static_cast<py::ssize_t>(core_->drones()),
+               k = static_cast<py::ssize_t>(core_->task().action_size());
+    py::array_t<float, py::array::c_style | py::array::forcecast> a;
+    try {
+      a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(actions);
+    } catch (const py::error_already_set&) {
+      a = {};
+    }
+    if (!a) value_error("actions: expected an array of numbers");
+    if (a.size() != M * N * k || (a.ndim() == 3 && (a.shape(0) != M || a.shape(1) != N || a.shape(2) != k))) {
+      std::string got = "(";
+      for (py::ssize_t j = 0; j < a.ndim(); ++j) got += (j ? ", " : "") + std::to_string(a.shape(j));
+      value_error("actions: expected shape (" + std::to_string(M) + ", " + std::to_string(N) + ", " + std::to_string(k) + "), got " + got +
+                  (a.ndim() == 1 ? ",)" : ")"));
+    }
+    const float* p = a.data();
+    for (py::ssize_t j = 0; j < a.size(); ++j) {
+      if (!std::isfinite(p[j])) value_error("actions: values must be finite (NaN or infinity at index " + std::to_string(j) + ")");
+    }
+    {
+      py::gil_scoped_release nogil;
+      try {
+        core_->step(p);
+      } catch (const std::logic_error& e) {
+        py::gil_scoped_acquire gil;
+        throw std::runtime_error(e.what());
+      }
+    }
+    sample_cameras();
+    return py::make_tuple(obs_array(core_->obs), per_drone(core_->reward), per_drone<char, bool>(core_->terminated),
+                          per_drone<char, bool>(core_->truncated), per_world<char, bool>(core_->world_terminated),
+                          per_world<char, bool>(core_->world_truncated), per_world<char, bool>(core_->was_reset));
+  }
+
+  /// The step's details: distance, crashed, out_of_bounds, hit_obstacle, active (M, N); time,
+  /// steps, episode_return (M); final_obs (M, N, D) with same-step autoreset.
+  py::dict details() const {
+    py::dict d;
+    d["distance"] = per_drone(core_->distance);
+    d["crashed"] = per_drone<char, bool>(core_->crashed);
+    d["out_of_bounds"] = per_drone<char, bool>(core_->out_of_bounds);
+    d["hit_obstacle"] = per_drone<char, bool>(core_->hit_obstacle);
+    d["active"] = per_drone<char, bool>(core_->active);
+    d["time"] = per_world(core_->time);
+    d["steps"] = per_world(core_->steps);
+    d["episode_return"] = per_world(core_->episode_return);
+    if (core_->task().autoreset == dronesim::EnvTask::Autoreset::same_step) d["final_obs"] = obs_array(core_->final_obs);
+    return d;
+  }
+
+  std::size_t world_index(long m) const {
+    if (m < 0 || static_cast<std::size_t>(m) >= core_->worlds()) value_error("world " + std::to_string(m) + " out of range");
+    return static_cast<std::size_t>(m);
+  }
+
+  /// World m's drones: position, velocity, quaternion, body_rates, rotor_speeds (N, k); goal (N, 3).
+  py::dict state(long mi) const {
+    const std::size_t m = world_index(mi);
+    const dronesim::World& w = core_->world(m);
+    const auto N = static_cast<py::ssize_t>(w.size());
+    py::array_t<double> p({N, py::ssize_t{3}}), v({N, py::ssize_t{3}}), q({N, py::ssize_t{4}}), r({N, py::ssize_t{3}}),
+        rotors({N, py::ssize_t{4}}), goal({N, py::ssize_t{3}});
+    py::array_t<int> hits(N), bumps(N);
+    for (py::ssize_t i = 0; i < N; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const dronesim::ctrl::State x = w.drone(k).quad->state();
+      for (int j = 0; j < 3; ++j) {
+        p.mutable_at(i, j) = x.p_W[j];
+        v.mutable_at(i, j) = x.v_W[j];
+        r.mutable_at(i, j) = x.w_B[j];
+        goal.mutable_at(i, j) = core_->goal(m, k)[j];
+      }
+      const double qq[4] = {x.q_WB.w(), x.q_WB.x(), x.q_WB.y(), x.q_WB.z()};
+      for (int j = 0; j < 4; ++j) {
+        q.mutable_at(i, j) = qq[j];
+        rotors.mutable_at(i, j) = w.drone(k).quad->rotor_speeds()[j];
+      }
+      hits.mutable_at(i) = w.drone(k).obstacle_collisions;
+      bumps.mutable_at(i) = w.drone(k).collisions;
+    }
+    py::dict d;
+    d["time"] = w.time();
+    d["position"] = p;
+    d["velocity"] = v;
+    d["quaternion"] = q;
+    d["body_rates"] = r;
+    d["rotor_speeds"] = rotors;
+    d["goal"] = goal;
+    d["obstacle_collisions"] = hits;
+    d["collisions"] = bumps;
+    return d;
+  }
+
+  /// World m's sensors (as Simulation.sensors()), cameras included.
+  py::dict sensors(long mi) const {
+    const std::size_t m = world_index(mi);
+    const dronesim::World& w = core_->world(m);
+    py::dict out = sensor_readings(w, core_->sensors(m));
+    if (!cameras_.empty()) {
+      for (const dronesim::CameraImage& img : cameras_[m]->images())
+        out[py::str(w.drone(img.drone).desc->name)][py::str(img.desc->name)] = Simulation::images(img);
+    }
+    return out;
+  }
+
+  /// Drone i's parameters in world m: the plant it flies with ("nominal": the scene's model).
+  py::dict plant(long mi, std::size_t i, bool nominal) const {
+    const std::size_t m = world_index(mi);
+    if (i >= core_->drones()) value_error("drone " + std::to_string(i) + " out of range");
+    const dronesim::QuadrotorModel& p = nominal ? *scene_->drones[i].model : core_->plant(m, i);
+    py::dict d;
+    d["mass"] = p.mass;
+    d["inertia"] = py::make_tuple(p.inertia.x(), p.inertia.y(), p.inertia.z());
+    d["c_f"] = p.c_f;
+    d["c_d"] = p.c_d;
+    d["motor_tau"] = p.motor_tau;
+    d["drag_linear"] = py::make_tuple(p.drag_linear.x(), p.drag_linear.y(), p.drag_linear.z());
+    d["w_min"] = p.w_min;
+    d["w_max"] = p.w_max;
+    d["hover_speed"] = p.hover_speed(scene_->world.gravity);
+    d["wind"] = py::make_tuple(core_->world(m).wind_desc().velocity.x(), core_->world(m).wind_desc().velocity.y(),
+                               core_->world(m).wind_desc().velocity.z());
+    return d;
+  }
+
+  void set_goals(long mi, const py::handle& goals) {
+    const std::size_t m = world_index(mi);
+    const auto g = checked(goals, static_cast<py::ssize_t>(core_->drones()), 3, "goals");
+    for (std::size_t i = 0; i < core_->drones(); ++i) core_->set_goal(m, i, Eigen::Vector3d(g.data()[3 * i], g.data()[3 * i + 1], g.data()[3 * i + 2]));
+  }
+
+  /// Obstacle k of world m to `position` (a new layout at reset: ForestEnv).
+  void move_obstacle(long mi, std::size_t k, const py::handle& position) {
+    const std::size_t m = world_index(mi);
+    dronesim::World& w = core_->mutable_world(m);
+    if (k >= w.obstacles().size()) value_error("no obstacle " + std::to_string(k));
+    const Eigen::Vector3d p = vec3(position, "move_obstacle: position");
+    w.move_obstacle(k, p, w.obstacles()[k].q_WO);
+  }
+
+  /// World m drawn from the scene's camera (or following drone `follow`), (h, w, 3) uint8.
+  py::array render(long mi, int width, int height, int follow) {
+    const std::size_t m = world_index(mi);
+    if (width < 16 || height < 16 || width > 8192 || height > 8192) value_error("render: size must be within 16 to 8192 pixels a side");
+    dronesim::CameraDesc look = scene_->camera;
+    if (follow >= 0 && static_cast<std::size_t>(follow) < core_->drones()) {
+      look.follow = scene_->drones[static_cast<std::size_t>(follow)].name;
+      look.mode = "follow";
+    }
+    dronesim::Image image;
+    {
+      py::gil_scoped_release nogil;
+      if (!gl_) gl_ = std::make_unique<dronesim::HeadlessGl>();
+      if (!renderer_ || renderer_->options().width != width || renderer_->options().height != height) {
+        dronesim::RenderOptions o;
+        o.width = width;
+        o.height = height;
+        renderer_.reset();
+        renderer_ = std::make_unique<dronesim::Renderer>(o, dronesim::default_mesh_dir());
+      }
+      image = renderer_->render(core_->world(m), look);
+    }
+    py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width), py::ssize_t{3}});
+    std::copy(image.rgb.begin(), image.rgb.end(), out.mutable_data());
+    return out;
+  }
+
+  const dronesim::Scene& scene() const { return *scene_; }
+  dronesim::EnvBatch& core() { return *core_; }
+  const dronesim::EnvBatch& core_ref() const { return *core_; }
+
+ private:
+  std::unique_ptr<dronesim::Scene> scene_;
+  std::unique_ptr<dronesim::EnvBatch> core_;
+  std::unique_ptr<dronesim::HeadlessGl> gl_;
+  std::vector<std::unique_ptr<dronesim::OnboardCameras>> cameras_;  // after gl_, whose context they draw with
+  std::unique_ptr<dronesim::Renderer> renderer_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -746,6 +1117,33 @@ PYBIND11_MODULE(_core, m) {
       .def("render", &Simulation::render, py::arg("width"), py::arg("height"), py::arg("camera") = py::none(), py::arg("depth") = false,
            py::arg("segmentation") = false)
       .def_property_readonly("messages", &Simulation::messages);
+
+
+  py::class_<EnvBatch>(m, "EnvBatch")
+      .def(py::init<const std::string&, const std::string&, std::size_t, const py::dict&, unsigned>(), py::arg("scene_name"),
+           py::arg("text"), py::arg("num_envs"), py::arg("task"), py::arg("threads") = 1)
+      .def_property_readonly("num_envs", [](EnvBatch& e) { return e.core().worlds(); })
+      .def_property_readonly("num_drones", [](EnvBatch& e) { return e.core().drones(); })
+      .def_property_readonly("observation_size", [](EnvBatch& e) { return e.core().task().observation_size(); })
+      .def_property_readonly("action_size", [](EnvBatch& e) { return e.core().task().action_size(); })
+      .def_property_readonly("threads", [](EnvBatch& e) { return e.core().threads(); })
+      .def_property_readonly("drone_names",
+                             [](EnvBatch& e) {
+                               std::vector<std::string> n;
+                               for (const auto& d : e.scene().drones) n.push_back(d.name);
+                               return n;
+                             })
+      .def("reset", &EnvBatch::reset, py::arg("seeds") = py::none(), py::arg("mask") = py::none())
+      .def("step", &EnvBatch::step, py::arg("actions"))
+      .def("details", &EnvBatch::details)
+      .def("configure", &EnvBatch::configure, py::arg("task"))
+      .def("observation", [](const EnvBatch& e) { return e.obs_array(e.core_ref().obs); })
+      .def("state", &EnvBatch::state, py::arg("world"))
+      .def("sensors", &EnvBatch::sensors, py::arg("world"))
+      .def("plant", &EnvBatch::plant, py::arg("world"), py::arg("drone") = 0, py::arg("nominal") = false)
+      .def("set_goals", &EnvBatch::set_goals, py::arg("world"), py::arg("goals"))
+      .def("move_obstacle", &EnvBatch::move_obstacle, py::arg("world"), py::arg("obstacle"), py::arg("position"))
+      .def("render", &EnvBatch::render, py::arg("world"), py::arg("width"), py::arg("height"), py::arg("follow") = -1);
 
   // Steps M independent simulations n ticks each in one call, the GIL released throughout.
   m.def("step_many", [](const std::vector<Simulation*>& sims, long n) {

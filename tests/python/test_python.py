@@ -246,7 +246,7 @@ def test_hover_env_follows_the_gymnasium_conventions(action_type):
     obs, info = env.reset(seed=7)
     assert obs.shape == env.observation_space.shape == (13,) and obs.dtype == np.float32
     assert env.observation_space.contains(obs)
-    assert env.action_space.shape == ((3,) if action_type == "target" else (4,))
+    assert env.action_space.shape == (envs.ACTION_SIZES[action_type],) == ({"target": 3, "velocity": 3, "thrust": 1}.get(action_type, 4),)
     assert np.all(env.action_space.low == -1) and np.all(env.action_space.high == 1)
     zero = np.zeros(env.action_space.shape, np.float32)
     obs, reward, terminated, truncated, info = env.step(zero)
@@ -290,9 +290,11 @@ def pd_ctbr(obs, mass, kp=4.0, kd=3.0, k_att=8.0):
 
 
 def test_a_pd_policy_holds_hover_within_5_cm_for_10_s_and_a_random_one_crashes():
-    env = envs.HoverEnv(action_type="ctbr", episode_seconds=10.0)
+    # A start within 2 cm of the goal, at rest.
+    env = envs.HoverEnv(action_type="ctbr", episode_seconds=10.0, start_spread={"position": 0.02, "velocity": 0, "attitude": 0,
+                                                                                "rates": 0})
     obs, info = env.reset(seed=2)
-    mass = env.sim.model(0)["mass"]
+    mass = env.model(0)["mass"]
     worst, steps = 0.0, 0
     while True:
         obs, r, terminated, truncated, info = env.step(pd_ctbr(obs, mass).astype(np.float32))
