@@ -73,7 +73,15 @@ void World::build() {
   v_before_.clear();  // a new run: no tick taken yet (acceleration() reads zero)
   w_before_.clear();
 
-  collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's default pools hold 4096 manifolds and 4096 collision algorithms (7 MB a world,
+  // zeroed at construction); a world needs a few per body, and past the pool Bullet allocates
+  // from the heap. Sized to the world, a learning environment's 256 worlds of one drone take
+  // 20 MB instead of 1.8 GB.
+  btDefaultCollisionConstructionInfo pools;
+  const int bodies = static_cast<int>(std::min<std::size_t>(scene.drones.size() + scene.obstacles.size(), 1u << 20));
+  pools.m_defaultMaxPersistentManifoldPoolSize = std::clamp(4 * bodies, 32, 4096);
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = std::clamp(4 * bodies, 32, 4096);
+  collision_config_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
