@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -1144,6 +1145,42 @@ PYBIND11_MODULE(_core, m) {
       .def("set_goals", &EnvBatch::set_goals, py::arg("world"), py::arg("goals"))
       .def("move_obstacle", &EnvBatch::move_obstacle, py::arg("world"), py::arg("obstacle"), py::arg("position"))
       .def("render", &EnvBatch::render, py::arg("world"), py::arg("width"), py::arg("height"), py::arg("follow") = -1);
+
+  // The floor the environments' benchmark compares with (bench/bench_envs.py): `steps` raw
+  // Bullet steps of one bare box (the Crazyflie's mass and inertia, the simulator's ground slab)
+  // with four applied forces each, at dt; the wall seconds they took.
+  m.def("_raw_bullet_seconds", [](long steps, double dt) {
+    py::gil_scoped_release nogil;
+    btDefaultCollisionConfiguration config;
+    btCollisionDispatcher dispatcher(&config);
+    btDbvtBroadphase broadphase;
+    btSequentialImpulseConstraintSolver solver;
+    btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+    world.setGravity(btVector3(0, 0, -9.81));
+    btBoxShape ground_shape(btVector3(2000, 2000, 1));
+    btRigidBody::btRigidBodyConstructionInfo ground_info(0, nullptr, &ground_shape);
+    ground_info.m_startWorldTransform.setOrigin(btVector3(0, 0, -1));
+    btRigidBody ground(ground_info);
+    world.addRigidBody(&ground);
+    btBoxShape shape(btVector3(0.05, 0.05, 0.015));
+    btRigidBody::btRigidBodyConstructionInfo info(0.027, nullptr, &shape, btVector3(1.4e-5, 1.4e-5, 2.2e-5));
+    info.m_startWorldTransform.setOrigin(btVector3(0, 0, 1));
+    btRigidBody body(info);
+    body.setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(&body);
+    static const btVector3 arms[4] = {{-0.03, 0, 0}, {0, -0.03, 0}, {0.03, 0, 0}, {0, 0.03, 0}};
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < steps; ++k) {
+      const btMatrix3x3& R = body.getWorldTransform().getBasis();
+      const btVector3 up = R.getColumn(2) * (0.027 * 9.81 / 4.0);
+      for (const btVector3& a : arms) body.applyForce(up, R * a);
+      world.stepSimulation(dt, 0);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    world.removeRigidBody(&body);
+    world.removeRigidBody(&ground);
+    return seconds;
+  });
 
   // Steps M independent simulations n ticks each in one call, the GIL released throughout.
   m.def("step_many", [](const std::vector<Simulation*>& sims, long n) {
