@@ -265,7 +265,7 @@ def test_hostile_environment_input_is_refused():
 
 def test_a_short_training_run_learns_to_beat_the_zero_action(tmp_path):
     curve = tmp_path / "curve.csv"
-    r = subprocess.run([sys.executable, str(ROOT / "examples" / "train_hover.py"), "--generations", "40", "--curve", str(curve)],
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "train_hover.py"), "--generations", "40", "--action", "rotors", "--curve", str(curve)],
                        capture_output=True, text=True, timeout=600, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     line = next(x for x in r.stdout.splitlines() if x.startswith("held-out return"))
