@@ -68,9 +68,10 @@ def reset_in_env_steps(steps):
 
 
 class Before:
-    """The environments before the batched core (the code on main before it, through the
-    Simulation API it used): a reset builds a Simulation from the scene's YAML; a step is
-    apply_action, step_many over the worlds, then observe per world."""
+    """The environments before the batched core, as main had them (python/dronesim/envs.py at
+    d892172), through the Simulation API they used: a reset builds a Simulation from the scene's
+    YAML; a step is apply_action per env, step_many over the worlds, then per env observe, the
+    reward and the info dict in Python, and the observations stacked."""
 
     def __init__(self, M):
         self.template = envs.HoverEnv(**COMMON)
@@ -80,13 +81,27 @@ class Before:
         self.sims = [self.new(i) for i in range(M)]
 
     def new(self, seed):
-        return dronesim.Simulation(self.path, seed=seed, text=self.text)
+        sim = dronesim.Simulation(self.path, seed=seed, text=self.text)
+        sim.observe(self.goal, self.goal, 1e3, 0.05)  # the first observation, as reset() took it
+        return sim
 
     def step(self, actions):
         for s, a in zip(self.sims, actions):
             s.apply_action("rotors", a, self.goal, 1e3)
         _core.step_many(self.sims, 5)
-        return [s.observe(self.goal, self.goal, 1e3, 0.05) for s in self.sims]
+        obs, rewards, terms, truncs, infos = [], [], [], [], []
+        for s in self.sims:
+            o, d, out, crashed = s.observe(self.goal, self.goal, 1e3, 0.05)
+            w = o[:, 10:13]
+            reward = float((-d - 0.01 * np.sqrt((w * w).sum(axis=1, dtype=np.float64))).sum())
+            terminated = crashed or out
+            time_now = s.time
+            infos.append({"time": time_now, "distance": d, "crashed": crashed, "out_of_bounds": out, "hit_obstacle": False})
+            obs.append(o[0])
+            rewards.append(reward)
+            terms.append(terminated)
+            truncs.append(not terminated and time_now >= 1e5)
+        return np.stack(obs), np.array(rewards), np.array(terms), np.array(truncs), infos
 
 
 def main():

@@ -441,8 +441,12 @@ bool World::advance(std::size_t i) {
   q.settle_attitude_sign();
   if (!d.crashed && tick_ % d.control_every == d.control_phase) {
     if (d.trajectory) follow_trajectory(d);
-    d.last_wrench = d.controller->update(q.state(), d.setpoint);
-    if (d.external && d.external->given() && d.external->config().input == ctrl::ExternalInput::rotors) {
+    const bool rotors_given = d.external && d.external->given() && d.external->config().input == ctrl::ExternalInput::rotors;
+    // Rotor speeds from outside: the external controller's (logged) wrench reads no state, so
+    // the state's conversion is spared (the learning environments' hot path).
+    static const ctrl::State unread;
+    d.last_wrench = d.controller->update(rotors_given ? unread : q.state(), d.setpoint);
+    if (rotors_given) {
       // Rotor speeds from outside, within the motors' range; the mixer is not involved.
       const QuadrotorModel& m = q.model();
       const Eigen::Vector4d w = d.external->command().cwiseMax(m.w_min).cwiseMin(m.w_max);

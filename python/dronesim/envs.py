@@ -18,7 +18,7 @@ dronesim/Forest-v0 and dronesim/VisionReach-v0 to gymnasium.make, or to dronesim
 Observation per drone, float32 (shape (D,) for one drone, (N, D) for N):
   p - goal (3, m), v (3, m/s), q_WB w, x, y, z (4), body rates (3, rad/s);
   observe_rotors=True: + (w_i / w_hover - 1) / 0.05 (4): the rotor speeds, on the rotors action's scale.
-      The motors lag (Crazyflie: tau = 0.15 s at 63 %): without this or action_history the
+      The motors lag (Crazyflie: tau = 72 ms): without this or action_history the
       observation does not hold the motors' state;
   action_history=H: + the last H actions, newest first (H k, zeros after a reset);
   neighbours=K: + the K nearest other drones still flying, p_j - p_i (3) and v_j - v_i (3) each.
