@@ -292,6 +292,8 @@ class _DroneEnv(_Env):
                      "action_history": action_history, "neighbours": neighbours, "goal_offset": list(self.GOAL_OFFSET),
                      "goal_box": list(self.GOAL_BOX), "any_done": self._any_done(), "autoreset": _autoreset}
         self.task.update(self._task_options(start_spread, randomize, disturbance, reward, base=None))
+        if "rgb" in observations or "depth" in observations:
+            threads = 1  # the cameras draw with one GL context, on the calling thread
         self._obs_size = OBS_SIZE + 4 * bool(observe_rotors) + action_history * ACTION_SIZES[action_type] + 6 * neighbours
         self.core = _core.EnvBatch(os.path.join(_core.source_root, "scenes", "_env.yaml"), self._scene_text(), _num_envs, self.task,
                                    threads)
@@ -553,8 +555,6 @@ class VectorEnv(_VectorBase):
             raise ValueError(f"autoreset_mode: expected one of {self.AUTORESET_MODES}, got {autoreset_mode!r}")
         if threads is None:
             threads = min(num_envs, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
-        if any(o in ("rgb", "depth") for o in kwargs.get("observations", ())):
-            threads = 1  # cameras draw on the calling thread
         self.env = env_class(_num_envs=num_envs, _autoreset=mode, threads=threads, **kwargs)
         self.core = self.env.core
         self.num_envs = num_envs

@@ -274,3 +274,17 @@ def test_a_short_training_run_learns_to_beat_the_zero_action(tmp_path):
     assert learnt > zero + 10, r.stdout
     rows = np.loadtxt(curve, delimiter=",", skiprows=1)
     assert rows.shape == (40, 3) and rows[-5:, 2].mean() > rows[:5, 2].mean()  # the return improved
+
+
+def test_sensor_observations_in_a_vector_env():
+    vec = envs.VectorEnv(envs.VisionReachEnv, 2)  # cameras: stepped on the calling thread
+    obs, _ = vec.reset(seed=0)
+    assert {k: v.shape for k, v in obs.items()} == {"state": (2, 13), "rgb": (2, 48, 64, 3), "depth": (2, 48, 64), "imu": (2, 6)}
+    assert vec.observation_space.contains(obs)
+    obs, *_ = vec.step(np.zeros((2, 4), np.float32))
+    assert obs["rgb"].std() > 0 and not np.array_equal(obs["imu"][0], obs["imu"][1])
+    forest = envs.VectorEnv(envs.ForestEnv, 2)
+    obs, _ = forest.reset(seed=0)
+    assert obs["lidar"].shape == (2, 720) and np.any(obs["lidar"] < 10.0)
+    # Each world its own forest, from its own seed.
+    assert not np.array_equal(obs["lidar"][0], obs["lidar"][1])
