@@ -150,6 +150,45 @@ void BM_FullOverRaw(benchmark::State& state) { full_over_raw(state, false); }
 /// The same with downwash between the drones (its grid is searched for every drone, every step).
 void BM_FullOverRawDownwash(benchmark::State& state) { full_over_raw(state, true); }
 
+/// Would splitting one world into independent Bullet worlds pay on two cores (issue: contact
+/// islands that cannot interact within a step, re-partitioned as drones move)? The best case of
+/// it, with no re-partitioning and nothing crossing the cut: the swarm's two halves as two Worlds,
+/// stepped tick by tick in lockstep on two threads (one barrier a tick, as a split world would
+/// need to exchange its boundary), against the whole swarm as one World on one thread and the raw
+/// Bullet floor, in alternating slices of 10 ticks.
+void BM_SplitWorlds(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  RawWorld raw(n);
+  Scene whole = swarm(n, 1000, 500, 250);
+  Scene left = whole, right = whole;
+  left.drones.assign(whole.drones.begin(), whole.drones.begin() + n / 2);
+  right.drones.assign(whole.drones.begin() + n / 2, whole.drones.end());
+  World one(whole, 0), a(left, 0), b(right, 0);
+  ParallelFor pool(2);
+  World* halves[2] = {&a, &b};
+  double t_raw = 0.0, t_one = 0.0, t_split = 0.0;
+  using clock = std::chrono::steady_clock;
+  for (auto _ : state) {
+    auto t0 = clock::now();
+    for (int k = 0; k < 10; ++k) raw.step();
+    auto t1 = clock::now();
+    for (int k = 0; k < 10; ++k) one.step();
+    auto t2 = clock::now();
+    for (int k = 0; k < 10; ++k) {
+      pool.run(2, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t h = begin; h < end; ++h) halves[h]->step();
+      });
+    }
+    auto t3 = clock::now();
+    t_raw += std::chrono::duration<double>(t1 - t0).count();
+    t_one += std::chrono::duration<double>(t2 - t1).count();
+    t_split += std::chrono::duration<double>(t3 - t2).count();
+  }
+  state.counters["one_over_raw"] = t_one / t_raw;
+  state.counters["split_over_raw"] = t_split / t_raw;
+  state.counters["one_over_split"] = t_one / t_split;
+}
+
 /// The full simulator: rotors, motor lag, drag, wind, cascaded control at its rates.
 void full_sim(benchmark::State& state, double physics_hz, double control_hz, double position_hz, bool telemetry) {
   const int n = static_cast<int>(state.range(0));
@@ -321,6 +360,7 @@ class TableReporter : public benchmark::ConsoleReporter {
 BENCHMARK(BM_RawBullet)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullOverRaw)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullOverRawDownwash)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SplitWorlds)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Full)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullTelemetry)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullGymRates)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();

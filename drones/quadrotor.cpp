@@ -75,6 +75,15 @@ ctrl::State Quadrotor::state() const {
   return s;
 }
 
+ctrl::State Quadrotor::settled_state() const {
+  ctrl::State s;
+  s.p_W = to_eigen(body_->getWorldTransform().getOrigin());
+  s.q_WB = q_ref_;  // what state() would compute now: settle_attitude_sign() just did
+  s.v_W = to_eigen(body_->getLinearVelocity());
+  s.w_B = s.q_WB.conjugate() * to_eigen(body_->getAngularVelocity());
+  return s;
+}
+
 void Quadrotor::settle_attitude_sign() {
   const Eigen::Quaterniond q = to_eigen(body_->getWorldTransform().getRotation());
   q_ref_ = q.dot(q_ref_) < 0.0 ? Eigen::Quaterniond(-q.coeffs()) : q;
@@ -103,23 +112,30 @@ void Quadrotor::apply_forces(const Eigen::Vector3d& wind_W, const Eigen::Vector3
   const btTransform& T = body_->getWorldTransform();
   const btMatrix3x3& R = T.getBasis();
   const btVector3 z_W = R.getColumn(2);
+  const btVector3 R_z = R.getRow(2);  // (R r).z = R_z . r: a rotor's height above the body origin
   const QuadrotorModel& m = *model_;
 
-  const btVector3& p_W = T.getOrigin();
-  double yaw_torque = 0.0;
+  // Summed in the body frame and put on the body once: the thrusts T_i along body z at r_i give
+  // the force (sum T_i) e_z and the torque sum r_i x T_i e_z = (sum r_y,i T_i, -sum r_x,i T_i, 0).
+  const double z = T.getOrigin().z();
+  const bool ground = ground_effect_ && z_W.z() > 0.0;  // only a rotor blowing down onto the ground gains
+  double thrust = 0.0, roll = 0.0, pitch = 0.0, yaw_torque = 0.0;
   double speed_sum = 0.0;
   double spin_sum = 0.0;  // sum s_i w_bar_i, rad/s
   for (int i = 0; i < 4; ++i) {
     const double w = w_mean_[i];
     const double u = thrust_factor_[i] * w * std::abs(w);
-    const btVector3 r_W = R * to_bt(Eigen::Vector3d(m.rotor_positions.col(i)));
-    // Only a rotor that blows down onto the ground (body z up) gains from it.
-    const double gain = ground_effect_ && z_W.z() > 0.0 ? ground_effect_gain(m.prop_radius, p_W.z() + r_W.z()) : 1.0;
-    body_->applyForce(z_W * (gain * m.c_f * u), r_W);
+    const double rx = m.rotor_positions(0, i), ry = m.rotor_positions(1, i);
+    const double gain = ground ? ground_effect_gain(m.prop_radius, z + R_z.dot(btVector3(rx, ry, m.rotor_positions(2, i)))) : 1.0;
+    const double t = gain * m.c_f * u;
+    thrust += t;
+    roll += ry * t;
+    pitch -= rx * t;
     yaw_torque += m.spins[i] * m.c_d * u;
     speed_sum += std::abs(w);
     spin_sum += m.spins[i] * w;
   }
+  btVector3 torque_W = R * btVector3(roll, pitch, 0.0);
   if (m.rotor_inertia > 0.0) {
     yaw_torque += m.rotor_inertia * m.spins.dot(w_dot_);
     // The gyroscopic torque at the step's middle: the body rate extrapolated half a step from the
@@ -130,14 +146,14 @@ void Quadrotor::apply_forces(const Eigen::Vector3d& wind_W, const Eigen::Vector3
     const btVector3 w_mid = has_last_w_B_ ? w_B + 0.5 * (w_B - last_w_B_) : w_B;
     last_w_B_ = w_B;
     has_last_w_B_ = true;
-    body_->applyTorque(R * btVector3(w_mid.y(), -w_mid.x(), 0.0) * (m.rotor_inertia * spin_sum));
+    torque_W += R * btVector3(w_mid.y(), -w_mid.x(), 0.0) * (m.rotor_inertia * spin_sum);
   }
-  body_->applyTorque(z_W * yaw_torque);
+  body_->applyTorque(torque_W + z_W * yaw_torque);
 
   const btVector3 v_rel_B = (body_->getLinearVelocity() - to_bt(wind_W)) * R;  // R^T v
   const Eigen::Vector3d coeff = m.drag_linear + m.drag_rotor * speed_sum;
   const btVector3 drag_B(-coeff.x() * v_rel_B.x(), -coeff.y() * v_rel_B.y(), -coeff.z() * v_rel_B.z());
-  body_->applyCentralForce(R * drag_B + to_bt(external_force_W));
+  body_->applyCentralForce(z_W * thrust + R * drag_B + to_bt(external_force_W));
 }
 
 }  // namespace dronesim

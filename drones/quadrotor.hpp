@@ -63,6 +63,9 @@ class Quadrotor {
   /// Once per physics tick, between Bullet's steps: the current attitude becomes the reference
   /// hemisphere for state(). (Not in state() itself, which drawing may call at any time.)
   void settle_attitude_sign();
+  /// state() right after settle_attitude_sign(), before the body moves again: the same numbers,
+  /// without converting the attitude a second time.
+  ctrl::State settled_state() const;
   /// Thrust gain near the ground at z = 0 (set by the world: its ground and the model's option).
   void set_ground_effect(bool on) { ground_effect_ = on && model_->prop_radius > 0.0; }
   /// The Cheeseman-Bennett gain at rotor height h above the ground, clamped (see above).

@@ -445,7 +445,7 @@ bool World::advance(std::size_t i) {
     // Rotor speeds from outside: the external controller's (logged) wrench reads no state, so
     // the state's conversion is spared (the learning environments' hot path).
     static const ctrl::State unread;
-    d.last_wrench = d.controller->update(rotors_given ? unread : q.state(), d.setpoint);
+    d.last_wrench = d.controller->update(rotors_given ? unread : q.settled_state(), d.setpoint);
     if (rotors_given) {
       // Rotor speeds from outside, within the motors' range; the mixer is not involved.
       const QuadrotorModel& m = q.model();
