@@ -59,11 +59,10 @@ void World::tear_down() {
   collision_config_.reset();
 }
 
-void World::build() {
-  const Scene& scene = *scene_;
+void World::start_clock() {
   tick_ = 0;
   next_event_ = 0;
-  wind_desc_ = scene.world.wind;
+  wind_desc_ = scene_->world.wind;
   wind_ = wind_desc_.velocity;
   gust_.setZero();
   front_dir_.setZero();
@@ -72,6 +71,11 @@ void World::build() {
   last_obstacle_touch_.clear();
   v_before_.clear();  // a new run: no tick taken yet (acceleration() reads zero)
   w_before_.clear();
+}
+
+void World::build() {
+  const Scene& scene = *scene_;
+  start_clock();
 
   // Bullet's default pools hold 4096 manifolds and 4096 collision algorithms (7 MB a world,
   // zeroed at construction); a world needs a few per body, and past the pool Bullet allocates
@@ -220,17 +224,7 @@ void World::reset() {
 void World::restart(const std::vector<InitialState>& starts, std::uint64_t seed) {
   const Scene& scene = *scene_;
   seed_ = seed;
-  tick_ = 0;
-  next_event_ = 0;
-  wind_desc_ = scene.world.wind;
-  wind_ = wind_desc_.velocity;
-  gust_.setZero();
-  front_dir_.setZero();
-  rng_.seed(seed_);
-  last_touch_.clear();
-  last_obstacle_touch_.clear();
-  v_before_.clear();
-  w_before_.clear();
+  start_clock();
   btOverlappingPairCache* pairs = dynamics_->getBroadphase()->getOverlappingPairCache();
   for (std::size_t i = 0; i < drones_.size(); ++i) {
     DroneRuntime& r = drones_[i];

@@ -151,6 +151,8 @@ class World {
 
  private:
   void build();
+  /// Tick 0: the scene's wind, the seed's stream, no contacts or velocities remembered.
+  void start_clock();
   void tear_down();
   void retarget(DroneRuntime& d, const Eigen::Vector3d& p_W, std::optional<double> yaw);
   /// The setpoint from the trajectory at this tick (position; velocity, acceleration, jerk

@@ -76,6 +76,19 @@ YAML::Node to_yaml(const py::handle& value) {
   return YAML::Load(text);
 }
 
+/// The renderer of `width` x `height` (made, or remade at a new size), with a headless GL context
+/// made first where there is none.
+void sized_renderer(std::unique_ptr<dronesim::HeadlessGl>& gl, std::unique_ptr<dronesim::Renderer>& renderer, int width, int height) {
+  if (!gl) gl = std::make_unique<dronesim::HeadlessGl>();
+  if (!renderer || renderer->options().width != width || renderer->options().height != height) {
+    dronesim::RenderOptions o;
+    o.width = width;
+    o.height = height;
+    renderer.reset();
+    renderer = std::make_unique<dronesim::Renderer>(o, dronesim::default_mesh_dir());
+  }
+}
+
 /// The latest reading of every ray-cast sensor and IMU of `world`: {drone: {sensor: {...}}}, numpy
 /// arrays. range: {"t", "range", "hit"}; lidar: {"t", "points" (n, 3) float32 in the sensor frame,
 /// "ranges" (channels, points_per_channel) float32, max_range on a miss}; imu: {"t", "accel" (3,),
@@ -631,14 +644,7 @@ class Simulation {
     dronesim::CameraImage image;
     {
       py::gil_scoped_release nogil;
-      if (!gl_) gl_ = std::make_unique<dronesim::HeadlessGl>();
-      if (!renderer_ || renderer_->options().width != width || renderer_->options().height != height) {
-        dronesim::RenderOptions o;
-        o.width = width;
-        o.height = height;
-        renderer_.reset();
-        renderer_ = std::make_unique<dronesim::Renderer>(o, dronesim::default_mesh_dir());
-      }
+      sized_renderer(gl_, renderer_, width, height);
       if (!depth && !segmentation && !up && near == dronesim::Camera::kNear && far == dronesim::Camera::kFar) {
         image.rgb = renderer_->render(session_->world(), look);  // with the renderer's trails
       } else {
@@ -1015,14 +1021,7 @@ class EnvBatch {
     dronesim::Image image;
     {
       py::gil_scoped_release nogil;
-      if (!gl_) gl_ = std::make_unique<dronesim::HeadlessGl>();
-      if (!renderer_ || renderer_->options().width != width || renderer_->options().height != height) {
-        dronesim::RenderOptions o;
-        o.width = width;
-        o.height = height;
-        renderer_.reset();
-        renderer_ = std::make_unique<dronesim::Renderer>(o, dronesim::default_mesh_dir());
-      }
+      sized_renderer(gl_, renderer_, width, height);
       image = renderer_->render(core_->world(m), look);
     }
     py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width), py::ssize_t{3}});
