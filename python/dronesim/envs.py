@@ -614,10 +614,9 @@ class VectorEnv(_VectorBase):
                 raise ValueError("seed: expected a whole number >= 0")
             seeds = [int(seed) + i for i in range(self.num_envs)]
             self._np_random = np.random.default_rng(int(seed))
-        # Each env's stream from its own seed (as env_class(...).reset(seed=s) draws it), or from
-        # the vector's rng when no seed is given.
-        streams = [int(np.random.default_rng(s).integers(0, 2**63)) if s is not None else int(self.np_random.integers(0, 2**63))
-                   for s in seeds]
+        # Each env's draws from its own seed, in the order env_class(...).reset(seed=s) makes them
+        # (its layout, then the core's stream), or from the vector's rng when no seed is given.
+        rngs = [np.random.default_rng(s) if s is not None else self.np_random for s in seeds]
         unknown = set(options) - {"start_spread", "randomize", "disturbance", "goal"}
         if unknown:
             raise ValueError(f"options: unknown keys {sorted(unknown)} (start_spread, randomize, disturbance, goal, reset_mask)")
@@ -626,9 +625,11 @@ class VectorEnv(_VectorBase):
         if temporary:
             self.env._configure(temporary)
         try:
+            streams = []
             for m in range(self.num_envs):
                 if mask is None or mask[m]:
-                    self.env._new_layout(m, np.random.default_rng(streams[m]))
+                    self.env._new_layout(m, rngs[m])
+                streams.append(int(rngs[m].integers(0, 2**63)))
             obs = self.core.reset(streams, None if mask is None else np.asarray(mask, bool))
         finally:
             if temporary:

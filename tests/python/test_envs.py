@@ -286,5 +286,7 @@ def test_sensor_observations_in_a_vector_env():
     forest = envs.VectorEnv(envs.ForestEnv, 2)
     obs, _ = forest.reset(seed=0)
     assert obs["lidar"].shape == (2, 720) and np.any(obs["lidar"] < 10.0)
-    # Each world its own forest, from its own seed.
+    # Each world its own forest, from its own seed: the forest ForestEnv().reset(seed=s) lays out.
     assert not np.array_equal(obs["lidar"][0], obs["lidar"][1])
+    single, _ = envs.ForestEnv().reset(seed=1)
+    assert np.array_equal(single["lidar"], obs["lidar"][1]) and np.array_equal(single["state"], obs["state"][1])
