@@ -697,6 +697,11 @@ class EnvBatch {
     if (worlds < 1 || worlds > 100000) value_error("num_envs: expected a whole number from 1 to 100000");
     if (threads < 1 || threads > 256) value_error("threads: expected 1 to 256");
     scene_ = std::make_unique<dronesim::Scene>(dronesim::load_scene(YAML::Load(text), scene_name));
+    // The scenes' own limit, over all the worlds (each drone and its world's share of Bullet
+    // take about 90 kB).
+    if (worlds * scene_->drones.size() > 100000)
+      value_error("num_envs: " + std::to_string(worlds) + " worlds of " + std::to_string(scene_->drones.size()) +
+                  " drones is more than the 100,000 drones a simulation may hold");
     dronesim::EnvTask t = parse_task(task);
     try {
       core_ = std::make_unique<dronesim::EnvBatch>(*scene_, t, worlds, threads);

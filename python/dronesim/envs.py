@@ -548,7 +548,7 @@ class VectorEnv(_VectorBase):
 
     def __init__(self, env_class, num_envs, autoreset_mode="next_step", threads=None, **kwargs):
         if isinstance(num_envs, bool) or not isinstance(num_envs, int) or not 1 <= num_envs <= 100000:
-            raise ValueError("num_envs: expected a whole number from 1 to 100000")
+            raise ValueError("num_envs: expected a whole number from 1 to 100000 (and at most 100,000 drones in all)")
         mode = getattr(autoreset_mode, "name", autoreset_mode)
         mode = mode.lower() if isinstance(mode, str) else mode
         if mode not in self.AUTORESET_MODES:

@@ -261,6 +261,11 @@ def test_hostile_environment_input_is_refused():
         envs.VectorEnv(envs.HoverEnv, 2, autoreset_mode="sometimes")
     with pytest.raises(ValueError, match="seed"):
         envs.VectorEnv(envs.HoverEnv, 2).reset(seed=[1])
+    for n in (0, -1, True, 2.0, 10**6):
+        with pytest.raises(ValueError, match="num_envs"):
+            envs.VectorEnv(envs.HoverEnv, n)
+    with pytest.raises(ValueError, match="100,000 drones"):
+        envs.VectorEnv(envs.HoverEnv, 200, n_drones=1000)
 
 
 def test_a_short_training_run_learns_to_beat_the_zero_action(tmp_path):
