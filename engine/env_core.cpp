@@ -204,8 +204,8 @@ void EnvBatch::reset_world(std::size_t m) {
     e.active[i] = 1;
   }
   if (e.sensors) {
-    e.sensors->restart(w);
-    e.sensors->sample(w, true);  // the first observation sees them
+    e.sensors->restart(w, stream_seed(world_seed, 1u << 20));  // new noise each episode, from its seed
+    e.sensors->sample(w, true);                                 // the first observation sees them
   }
   std::fill(e.history.begin(), e.history.end(), 0.0f);
   e.pending_reset = false;

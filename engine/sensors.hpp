@@ -59,6 +59,11 @@ class SensorSystem {
   void sample(const World& world, bool all = false);
   /// Back to the start (a reset): readings, noise streams and files begin again.
   void restart(const World& world);
+  /// The same, with `seed` driving the noise from now on (a learning environment's new episode).
+  void restart(const World& world, std::uint64_t seed) {
+    seed_ = seed;
+    restart(world);
+  }
   void commit();
 
   const std::vector<SensorReading>& readings() const { return readings_; }

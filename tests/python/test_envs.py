@@ -288,6 +288,12 @@ def test_sensor_observations_in_a_vector_env():
     assert vec.observation_space.contains(obs)
     obs, *_ = vec.step(np.zeros((2, 4), np.float32))
     assert obs["rgb"].std() > 0 and not np.array_equal(obs["imu"][0], obs["imu"][1])
+    # The IMU's noise is drawn anew each episode (from the episode's seed), the same for the same seed.
+    imu = envs.HoverEnv(observations=("state", "imu"), start_spread=STILL)
+    a = imu.reset(seed=1)[0]["imu"]
+    b = imu.reset(seed=2)[0]["imu"]
+    c = imu.reset(seed=1)[0]["imu"]
+    assert np.array_equal(a, c) and not np.array_equal(a, b)
     forest = envs.VectorEnv(envs.ForestEnv, 2)
     obs, _ = forest.reset(seed=0)
     assert obs["lidar"].shape == (2, 720) and np.any(obs["lidar"] < 10.0)
