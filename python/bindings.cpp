@@ -89,6 +89,53 @@ void sized_renderer(std::unique_ptr<dronesim::HeadlessGl>& gl, std::unique_ptr<d
   }
 }
 
+/// The drones of `world` now, as numpy arrays (N rows): position, velocity, quaternion (w, x,
+/// y, z), body_rates, rotor_speeds, target (the setpoint), crashed, obstacle_collisions and
+/// collisions (bumps into other drones).
+py::dict drone_states(const dronesim::World& world) {
+  const std::size_t n = world.size();
+  py::array_t<double> p({n, std::size_t{3}}), v({n, std::size_t{3}}), q({n, std::size_t{4}}), w({n, std::size_t{3}}),
+      rotors({n, std::size_t{4}}), target({n, std::size_t{3}});
+  py::array_t<bool> crashed(static_cast<py::ssize_t>(n));
+  py::array_t<int> hits(static_cast<py::ssize_t>(n)), bumps(static_cast<py::ssize_t>(n));
+  auto P = p.mutable_unchecked<2>();
+  auto V = v.mutable_unchecked<2>();
+  auto Q = q.mutable_unchecked<2>();
+  auto W = w.mutable_unchecked<2>();
+  auto R = rotors.mutable_unchecked<2>();
+  auto T = target.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const dronesim::DroneRuntime& d = world.drone(i);
+    const dronesim::ctrl::State x = d.quad->state();
+    const auto row = static_cast<py::ssize_t>(i);
+    for (int k = 0; k < 3; ++k) {
+      P(row, k) = x.p_W[k];
+      V(row, k) = x.v_W[k];
+      W(row, k) = x.w_B[k];
+      T(row, k) = d.setpoint.p_W[k];
+    }
+    Q(row, 0) = x.q_WB.w();
+    Q(row, 1) = x.q_WB.x();
+    Q(row, 2) = x.q_WB.y();
+    Q(row, 3) = x.q_WB.z();
+    for (int k = 0; k < 4; ++k) R(row, k) = d.quad->rotor_speeds()[k];
+    crashed.mutable_at(row) = d.crashed;
+    hits.mutable_at(row) = d.obstacle_collisions;
+    bumps.mutable_at(row) = d.collisions;
+  }
+  py::dict out;
+  out["position"] = p;
+  out["velocity"] = v;
+  out["quaternion"] = q;
+  out["body_rates"] = w;
+  out["rotor_speeds"] = rotors;
+  out["target"] = target;
+  out["crashed"] = crashed;
+  out["obstacle_collisions"] = hits;
+  out["collisions"] = bumps;
+  return out;
+}
+
 /// The latest reading of every ray-cast sensor and IMU of `world`: {drone: {sensor: {...}}}, numpy
 /// arrays. range: {"t", "range", "hit"}; lidar: {"t", "points" (n, 3) float32 in the sensor frame,
 /// "ranges" (channels, points_per_channel) float32, max_range on a miss}; imu: {"t", "accel" (3,),
@@ -245,47 +292,8 @@ class Simulation {
 
   py::dict state() const {
     live();  // after close(): refused, as step is
-    const std::size_t n = size();
-    py::array_t<double> p({n, std::size_t{3}}), v({n, std::size_t{3}}), q({n, std::size_t{4}}), w({n, std::size_t{3}}),
-        rotors({n, std::size_t{4}}), target({n, std::size_t{3}});
-    py::array_t<bool> crashed(static_cast<py::ssize_t>(n));
-    auto P = p.mutable_unchecked<2>();
-    auto V = v.mutable_unchecked<2>();
-    auto Q = q.mutable_unchecked<2>();
-    auto W = w.mutable_unchecked<2>();
-    auto R = rotors.mutable_unchecked<2>();
-    auto T = target.mutable_unchecked<2>();
-    auto C = crashed.mutable_unchecked<1>();
-    const dronesim::World& world = session_->world();
-    for (std::size_t i = 0; i < n; ++i) {
-      const dronesim::DroneRuntime& d = world.drone(i);
-      const dronesim::ctrl::State x = d.quad->state();
-      const auto row = static_cast<py::ssize_t>(i);
-      for (int k = 0; k < 3; ++k) {
-        P(row, k) = x.p_W[k];
-        V(row, k) = x.v_W[k];
-        W(row, k) = x.w_B[k];
-        T(row, k) = d.setpoint.p_W[k];
-      }
-      Q(row, 0) = x.q_WB.w();
-      Q(row, 1) = x.q_WB.x();
-      Q(row, 2) = x.q_WB.y();
-      Q(row, 3) = x.q_WB.z();
-      for (int k = 0; k < 4; ++k) R(row, k) = d.quad->rotor_speeds()[k];
-      C(row) = d.crashed;
-    }
-    py::dict out;
+    py::dict out = drone_states(session_->world());
     out["time"] = time();
-    out["position"] = p;
-    out["velocity"] = v;
-    out["quaternion"] = q;
-    out["body_rates"] = w;
-    out["rotor_speeds"] = rotors;
-    out["target"] = target;
-    out["crashed"] = crashed;
-    py::array_t<int> hits(n);
-    for (std::size_t i = 0; i < world.size(); ++i) hits.mutable_at(static_cast<py::ssize_t>(i)) = world.drone(i).obstacle_collisions;
-    out["obstacle_collisions"] = hits;
     return out;
   }
 
@@ -929,41 +937,17 @@ class EnvBatch {
     return static_cast<std::size_t>(m);
   }
 
-  /// World m's drones: position, velocity, quaternion, body_rates, rotor_speeds (N, k); goal (N, 3).
+  /// World m's drones (drone_states) and their goals (N, 3), with the episode's time.
   py::dict state(long mi) const {
     const std::size_t m = world_index(mi);
     const dronesim::World& w = core_->world(m);
-    const auto N = static_cast<py::ssize_t>(w.size());
-    py::array_t<double> p({N, py::ssize_t{3}}), v({N, py::ssize_t{3}}), q({N, py::ssize_t{4}}), r({N, py::ssize_t{3}}),
-        rotors({N, py::ssize_t{4}}), goal({N, py::ssize_t{3}});
-    py::array_t<int> hits(N), bumps(N);
-    for (py::ssize_t i = 0; i < N; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      const dronesim::ctrl::State x = w.drone(k).quad->state();
-      for (int j = 0; j < 3; ++j) {
-        p.mutable_at(i, j) = x.p_W[j];
-        v.mutable_at(i, j) = x.v_W[j];
-        r.mutable_at(i, j) = x.w_B[j];
-        goal.mutable_at(i, j) = core_->goal(m, k)[j];
-      }
-      const double qq[4] = {x.q_WB.w(), x.q_WB.x(), x.q_WB.y(), x.q_WB.z()};
-      for (int j = 0; j < 4; ++j) {
-        q.mutable_at(i, j) = qq[j];
-        rotors.mutable_at(i, j) = w.drone(k).quad->rotor_speeds()[j];
-      }
-      hits.mutable_at(i) = w.drone(k).obstacle_collisions;
-      bumps.mutable_at(i) = w.drone(k).collisions;
+    py::dict d = drone_states(w);
+    py::array_t<double> goal({static_cast<py::ssize_t>(w.size()), py::ssize_t{3}});
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      for (int j = 0; j < 3; ++j) goal.mutable_at(static_cast<py::ssize_t>(i), j) = core_->goal(m, i)[j];
     }
-    py::dict d;
-    d["time"] = w.time();
-    d["position"] = p;
-    d["velocity"] = v;
-    d["quaternion"] = q;
-    d["body_rates"] = r;
-    d["rotor_speeds"] = rotors;
     d["goal"] = goal;
-    d["obstacle_collisions"] = hits;
-    d["collisions"] = bumps;
+    d["time"] = w.time();
     return d;
   }
 
