@@ -93,6 +93,7 @@ EnvBatch::EnvBatch(const Scene& scene, const EnvTask& task, std::size_t worlds, 
   for (const DroneDesc& d : scene.drones) {
     for (const SensorDesc& s : d.sensors) has_sensors = has_sensors || s.type != SensorDesc::Type::camera;
   }
+  for (const DroneDesc& d : scene.drones) hover_.push_back(d.model->hover_speed(scene.world.gravity));
   for (std::size_t m = 0; m < worlds; ++m) {
     auto e = std::make_unique<Env>();
     e->world = std::make_unique<World>(scene, m);
@@ -185,7 +186,7 @@ void EnvBatch::reset_world(std::size_t m) {
     p.drag_linear = nominal.drag_linear * drag;
     p.drag_rotor = nominal.drag_rotor * drag;
     // Motors start at the nominal hover speed (what the controller would hold).
-    e.starts[i].rotor_speed = d.init.rotor_speed >= 0.0 ? d.init.rotor_speed : nominal.hover_speed(scene.world.gravity);
+    e.starts[i].rotor_speed = d.init.rotor_speed >= 0.0 ? d.init.rotor_speed : hover_[i];
   }
   World& w = *e.world;
   w.restart(e.starts, world_seed);
@@ -296,13 +297,13 @@ void EnvBatch::apply_actions(std::size_t m, const float* a) {
     const QuadrotorModel& nominal = *d.model;
     switch (task_.action) {
       case EnvTask::Action::rotors: {
-        const double wh = nominal.hover_speed(g);
+        const double wh = hover_[i];
         w.set_external_command(i, Eigen::Vector4d(wh * (1.0 + 0.05 * clip(ai[0])), wh * (1.0 + 0.05 * clip(ai[1])),
                                                   wh * (1.0 + 0.05 * clip(ai[2])), wh * (1.0 + 0.05 * clip(ai[3]))));
         break;
       }
       case EnvTask::Action::thrust:
-        w.set_external_command(i, Eigen::Vector4d::Constant(nominal.hover_speed(g) * (1.0 + 0.05 * clip(ai[0]))));
+        w.set_external_command(i, Eigen::Vector4d::Constant(hover_[i] * (1.0 + 0.05 * clip(ai[0]))));
         break;
       case EnvTask::Action::ctbr:
         w.set_external_command(
@@ -391,7 +392,6 @@ void EnvBatch::evaluate(std::size_t m, const float* a) {
 void EnvBatch::write_observation(std::size_t m, float* out) {
   Env& e = *worlds_[m];
   const World& w = *e.world;
-  const double g = scene_->world.gravity;
   const auto k = static_cast<std::size_t>(action_size_);
   const auto D = static_cast<std::size_t>(obs_size_);
   std::vector<std::pair<double, std::size_t>>& near = e.near;
@@ -410,9 +410,8 @@ void EnvBatch::write_observation(std::size_t m, float* out) {
     o[9] = static_cast<float>(x.q_WB.z());
     std::size_t at = 13;
     if (task_.observe_rotors) {
-      const double wh = scene_->drones[i].model->hover_speed(g);
       const Eigen::Vector4d& s = w.drone(i).quad->rotor_speeds();
-      for (int j = 0; j < 4; ++j) o[at + j] = static_cast<float>((s[j] / wh - 1.0) / 0.05);
+      for (int j = 0; j < 4; ++j) o[at + j] = static_cast<float>((s[j] / hover_[i] - 1.0) / 0.05);
       at += 4;
     }
     if (task_.action_history > 0) {

@@ -145,6 +145,7 @@ class EnvBatch {
   EnvTask task_;
   std::size_t drones_ = 0;
   int action_size_ = 0, obs_size_ = 0;
+  std::vector<double> hover_;  ///< per drone: its nominal model's hover speed, rad/s (the actions' and observation's scale)
   std::vector<std::unique_ptr<Env>> worlds_;
   std::unique_ptr<ParallelFor> pool_;
 };

@@ -23,6 +23,7 @@ constexpr double kRunawaySpeed = 1e3;       // m/s
 constexpr std::size_t kParallelFrom = 512;  // drones
 constexpr unsigned kMaxThreads = 64;        // DRONESIM_THREADS is capped here
 constexpr double kCollisionGap = 0.2;       // s apart before a new contact counts again
+const ctrl::State kUnreadState{};           // handed to a controller that reads no state
 
 }  // namespace
 
@@ -438,8 +439,7 @@ bool World::advance(std::size_t i) {
     const bool rotors_given = d.external && d.external->given() && d.external->config().input == ctrl::ExternalInput::rotors;
     // Rotor speeds from outside: the external controller's (logged) wrench reads no state, so
     // the state's conversion is spared (the learning environments' hot path).
-    static const ctrl::State unread;
-    d.last_wrench = d.controller->update(rotors_given ? unread : q.settled_state(), d.setpoint);
+    d.last_wrench = d.controller->update(rotors_given ? kUnreadState : q.settled_state(), d.setpoint);
     if (rotors_given) {
       // Rotor speeds from outside, within the motors' range; the mixer is not involved.
       const QuadrotorModel& m = q.model();

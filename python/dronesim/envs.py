@@ -294,12 +294,12 @@ class _DroneEnv(_Env):
         self.task.update(self._task_options(start_spread, randomize, disturbance, reward, base=None))
         if "rgb" in observations or "depth" in observations:
             threads = 1  # the cameras draw with one GL context, on the calling thread
-        self._obs_size = OBS_SIZE + 4 * bool(observe_rotors) + action_history * ACTION_SIZES[action_type] + 6 * neighbours
         self.core = _core.EnvBatch(os.path.join(_core.source_root, "scenes", "_env.yaml"), self._scene_text(), _num_envs, self.task,
                                    threads)
         self.drone_names = self.core.drone_names
+        self._obs_size = self.core.observation_size  # the core's layout (engine/env_core.hpp)
         shape = lambda k: (k,) if n_drones == 1 else (n_drones, k)  # noqa: E731
-        self.action_space = Box(-1.0, 1.0, shape(ACTION_SIZES[action_type]), np.float32)
+        self.action_space = Box(-1.0, 1.0, shape(self.core.action_size), np.float32)
         lead = () if n_drones == 1 else (n_drones,)
         if observations == ("state",):
             self.observation_space = Box(-np.inf, np.inf, lead + (self._obs_size,), np.float32)
@@ -654,7 +654,7 @@ class VectorEnv(_VectorBase):
         actions = np.asarray(actions, np.float32)
         if actions.shape != self.action_space.shape:
             raise ValueError(f"actions: expected shape {self.action_space.shape}, got {actions.shape}")
-        obs, reward, term, trunc, wterm, wtrunc, was_reset = self.core.step(actions.reshape(self.num_envs, self.env.n, -1))
+        obs, reward, term, trunc, wterm, wtrunc, _ = self.core.step(actions.reshape(self.num_envs, self.env.n, -1))
         d = self.core.details()
         ended = wterm | wtrunc
         if ended.any() and self.autoreset_mode == "next_step":
@@ -677,8 +677,7 @@ class VectorEnv(_VectorBase):
                 infos["_final_obs"] = ended
                 infos["final_info"] = {k: v for k, v in infos.items() if not k.startswith("final")}
                 infos["_final_info"] = ended
-        rewards = reward.mean(axis=1)
-        rewards[was_reset] = 0.0
+        rewards = reward.mean(axis=1)  # 0 where the step reset the world
         return self._obs(obs), rewards, wterm.copy(), wtrunc.copy(), infos
 
     def call(self, name, *args, **kwargs):
@@ -785,13 +784,13 @@ class ParallelEnv:
         obs, reward, term, trunc, wterm, wtrunc, _ = self.env.core.step(a.reshape(1, self.env.n, k))
         d = self.env.core.details()
         o = obs[0]
-        live = list(self.agents)
-        out_obs = {n: o[self.possible_agents.index(n)] for n in live}
-        rewards = {n: float(reward[0, self.possible_agents.index(n)]) for n in live}
-        terms = {n: bool(term[0, self.possible_agents.index(n)]) for n in live}
-        truncs = {n: bool(trunc[0, self.possible_agents.index(n)]) or bool(wtrunc[0]) for n in live}
-        infos = {n: {"distance": float(d["distance"][0, self.possible_agents.index(n)]),
-                     "crashed": bool(d["crashed"][0, self.possible_agents.index(n)])} for n in live}
+        live = [(n, self.possible_agents.index(n)) for n in self.agents]
+        out_obs = {n: o[i] for n, i in live}
+        rewards = {n: float(reward[0, i]) for n, i in live}
+        terms = {n: bool(term[0, i]) for n, i in live}
+        truncs = {n: bool(trunc[0, i]) or bool(wtrunc[0]) for n, i in live}
+        infos = {n: {"distance": float(d["distance"][0, i]), "crashed": bool(d["crashed"][0, i])} for n, i in live}
+        live = [n for n, _ in live]
         self.agents = [n for n in live if not (terms[n] or truncs[n])]
         return out_obs, rewards, terms, truncs, infos
 
