@@ -156,6 +156,16 @@ void Panel::before_tick(Session& session) {
   if (session.world().tick() % session.log_every() == 0) sample();
 }
 
+std::array<float, 3> panel_backdrop() {
+  // Under the panel the window was cleared to this before the panel's own background was drawn.
+  constexpr float kUnder[3] = {0.1f, 0.1f, 0.12f};
+  const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+  const float c[3] = {bg.x, bg.y, bg.z};
+  std::array<float, 3> out{};
+  for (int i = 0; i < 3; ++i) out[i] = c[i] * bg.w + kUnder[i] * (1.0f - bg.w);
+  return out;
+}
+
 float panel_width(int window_width) {
   const float w = static_cast<float>(window_width);
   return std::min(0.5f * w, std::clamp(0.32f * w, Panel::kMinWidth, Panel::kMaxWidth));
@@ -691,6 +701,8 @@ void Panel::draw(int width, int height, LoopState& loop) {
   const float pw = panel_width(width);
   ImGui::SetNextWindowPos(ImVec2(static_cast<float>(width) - pw, 0.0f), ImGuiCond_Always);
   ImGui::SetNextWindowSize(ImVec2(pw, static_cast<float>(height)), ImGuiCond_Always);
+  // A transparent background draws nothing (ImGui leaves out a fill of alpha 0).
+  if (loop.panel_backdrop_cleared) ImGui::SetNextWindowBgAlpha(0.0f);
   ImGui::Begin("dronesim", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   if (in_->session().world().size() == 0) {
     ImGui::End();

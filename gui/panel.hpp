@@ -6,6 +6,7 @@
 // Built between ImGui::NewFrame and ImGui::Render; knows nothing of GLFW.
 #pragma once
 
+#include <array>
 #include <complex>
 #include <deque>
 #include <map>
@@ -33,6 +34,9 @@ struct LoopState {
   double render_scale = 1.0;
   bool auto_scale = false;
   bool software_gl = false;  ///< GL_RENDERER names llvmpipe or softpipe
+  /// The window has cleared the panel's strip to panel_backdrop() itself, so the panel leaves out
+  /// its background (a textured, blended quad over a third of the window: 1 ms a frame on llvmpipe).
+  bool panel_backdrop_cleared = false;
   static constexpr double kTargetFps = 30.0;
   static constexpr double kMinScale = 0.5;
 };
@@ -53,6 +57,11 @@ struct ViewMarks {
 /// The panel's width for a window `window_width` pixels wide: about a third of it, within
 /// [kMinWidth, kMaxWidth] (and never more than half the window).
 float panel_width(int window_width);
+
+/// The panel's background as it shows over the window's clear colour (the style's WindowBg, alpha
+/// blended over kPanelStripClear): what the window clears the panel's strip to when it draws the
+/// background for the panel (LoopState::panel_backdrop_cleared). Needs a current ImGui context.
+std::array<float, 3> panel_backdrop();
 
 /// The panel listens to the session (its owner adds it, as the Interaction): the plots take every
 /// sample at the telemetry's log rate, however fast frames are drawn (one sample per frame

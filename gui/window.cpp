@@ -10,6 +10,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <memory>
 #include <cmath>
@@ -428,8 +429,10 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     // The panel's strip only: the view covers the rest.
     glEnable(GL_SCISSOR_TEST);
     glScissor(view_width(fb_w), 0, std::max(0, fb_w - view_width(fb_w)), fb_h);
-    glClearColor(0.1f, 0.1f, 0.12f, 1.0f);
+    const std::array<float, 3> backdrop = panel_backdrop();
+    glClearColor(backdrop[0], backdrop[1], backdrop[2], 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
+    loop.panel_backdrop_cleared = true;
     glDisable(GL_SCISSOR_TEST);
     if (direct) renderer.draw_to_window(list, view_width(fb_w), fb_h);
     else renderer.blit_to_window(view_width(fb_w), fb_h);

@@ -4,7 +4,10 @@
 // xvfb-run or xdotool is a failure (tools/setup.sh installs both).
 #include <gtest/gtest.h>
 
+#include <epoxy/gl.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -151,6 +154,58 @@ obstacles:
   inset.draw(1);
   ImGui_ImplOpenGL3_Shutdown();
   ImGui::DestroyContext(context);
+}
+
+TEST(Panel, ABackdropClearedByTheWindowLooksAsThePanelsOwnBackground) {
+  // GIVEN the panel scene, and the panel drawn twice into a strip: over the window's old clear
+  // colour with its own background, and over panel_backdrop() without it (as the window draws it)
+  const Scene s = load_scene(test::source_path("tests/scenes/render_panel.yaml"));
+  HeadlessGl gl;
+  Session session(s, {});
+  Interaction input(session, 900, 600);
+  Panel panel(input);
+  session.add_listener(&panel);
+  session.step_until(0.5);
+  Renderer renderer(RenderOptions{900, 600}, default_mesh_dir());
+  ImGuiContext* context = ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;
+  ImGui::StyleColorsDark();
+  ASSERT_TRUE(ImGui_ImplOpenGL3_Init("#version 330"));
+  const auto frame = [&](bool cleared) {
+    LoopState loop;
+    loop.panel_backdrop_cleared = cleared;
+    const std::array<float, 3> under = cleared ? panel_backdrop() : std::array<float, 3>{0.1f, 0.1f, 0.12f};
+    Image out;
+    for (int k = 0; k < 3; ++k) {  // the same layout each time (the panel's sizes settle in a frame)
+      renderer.bind_framebuffer();
+      glClearColor(under[0], under[1], under[2], 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      ImGui::GetIO().DisplaySize = ImVec2(900, 600);
+      ImGui::GetIO().DeltaTime = 1.0f / 30.0f;
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui::NewFrame();
+      panel.draw(900, 600, loop);
+      ImGui::Render();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      out = renderer.read_back();
+    }
+    return out;
+  };
+  const Image own = frame(false), backdrop = frame(true);
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui::DestroyContext(context);
+  // THEN the panel's strip is the same to the level, and the panel is in it
+  const int x0 = 900 - static_cast<int>(panel_width(900));
+  long differ = 0, text = 0;
+  for (int y = 0; y < 600; ++y) {
+    for (int x = x0; x < 900; ++x) {
+      const std::uint8_t *a = own.at(x, y), *b = backdrop.at(x, y);
+      for (int c = 0; c < 3; ++c) differ += a[c] != b[c];
+      text += a[0] > 150;
+    }
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(text, 1000) << "the panel's text is in the strip";
 }
 
 TEST(Cli, GuiOverlayFramesShowThePanel) {
