@@ -4,15 +4,16 @@
 
 #include <epoxy/gl.h>
 
-#include <map>
-
 #include "config/assets.hpp"
 #include "engine/mesh.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
+#include <map>
 #include <stdexcept>
 
 namespace dronesim {
@@ -54,40 +55,50 @@ GLuint program(const char* vs, const char* fs) {
 }
 
 struct MeshGpu {
-  GLuint vao = 0, vbo = 0;
-  GLsizei count = 0;
+  GLuint vao = 0, vbo = 0, ebo = 0;
+  GLsizei count = 0;  ///< indices
 };
 
-/// Uploads interleaved (position, normal) vertices as a triangle list.
-MeshGpu upload_mesh(const std::vector<float>& data) {
+/// A triangle mesh indexed: each distinct position once, the triangles as three indices each (the
+/// order of the triangles and of their corners kept, so their winding is too).
+struct IndexedMesh {
+  std::vector<float> positions;
+  std::vector<std::uint32_t> indices;
+};
+
+IndexedMesh shared_vertices(const TriangleMesh& mesh) {
+  IndexedMesh out;
+  std::map<std::array<float, 3>, std::uint32_t> index;
+  const std::vector<float>& v = mesh.vertices;
+  out.indices.reserve(v.size() / 3);
+  for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
+    const std::array<float, 3> p{v[i], v[i + 1], v[i + 2]};
+    const auto [at, added] = index.try_emplace(p, static_cast<std::uint32_t>(out.positions.size() / 3));
+    if (added) out.positions.insert(out.positions.end(), p.begin(), p.end());
+    out.indices.push_back(at->second);
+  }
+  return out;
+}
+
+/// Uploads a mesh as shared positions (location 0) and an index buffer (the VAO keeps both).
+MeshGpu upload_mesh(const TriangleMesh& mesh) {
+  const IndexedMesh m = shared_vertices(mesh);
   MeshGpu g;
-  g.count = static_cast<GLsizei>(data.size() / 6);
+  g.count = static_cast<GLsizei>(m.indices.size());
   glGenVertexArrays(1, &g.vao);
   glGenBuffers(1, &g.vbo);
+  glGenBuffers(1, &g.ebo);
   glBindVertexArray(g.vao);
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.positions.size() * sizeof(float)), m.positions.data(), GL_STATIC_DRAW);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
-  glEnableVertexAttribArray(1);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(), GL_STATIC_DRAW);
   return g;
 }
 
-/// A triangle mesh as flat-shaded vertices (position, normal).
-std::vector<float> flat_shaded(const TriangleMesh& mesh) {
-  std::vector<float> data;
-  data.reserve(2 * mesh.vertices.size());
-  const std::vector<float>& v = mesh.vertices;
-  for (std::size_t i = 0; i + 8 < v.size(); i += 9) {
-    const Vec3 a(v[i], v[i + 1], v[i + 2]), b(v[i + 3], v[i + 4], v[i + 5]), c(v[i + 6], v[i + 7], v[i + 8]);
-    const Vec3 n = (b - a).cross(c - a).normalized();
-    for (const Vec3* p : {&a, &b, &c}) data.insert(data.end(), {p->x(), p->y(), p->z(), n.x(), n.y(), n.z()});
-  }
-  return data;
-}
-
-MeshGpu load_mesh(const std::string& path) { return upload_mesh(flat_shaded(load_triangle_mesh(path))); }
+MeshGpu load_mesh(const std::string& path) { return upload_mesh(load_triangle_mesh(path)); }
 
 }  // namespace
 
@@ -179,9 +190,9 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir) : 
   g.body_lo = load_mesh(mesh_dir + "/body_lo.obj");
   g.motor_lo = load_mesh(mesh_dir + "/motor_lo.obj");
   g.prop_lo = load_mesh(mesh_dir + "/propeller_lo.obj");
-  g.box = upload_mesh(flat_shaded(unit_box()));
-  g.cylinder = upload_mesh(flat_shaded(unit_cylinder()));
-  g.sphere = upload_mesh(flat_shaded(unit_sphere()));
+  g.box = upload_mesh(unit_box());
+  g.cylinder = upload_mesh(unit_cylinder());
+  g.sphere = upload_mesh(unit_sphere());
   glBindVertexArray(0);
 }
 
@@ -216,10 +227,12 @@ Renderer::~Renderer() {
   Gpu& g = *gpu_;
   for (auto& [mesh, gpu] : g.own_meshes) {
     glDeleteBuffers(1, &gpu.vbo);
+    glDeleteBuffers(1, &gpu.ebo);
     glDeleteVertexArrays(1, &gpu.vao);
   }
   for (MeshGpu* m : {&g.body, &g.arm, &g.motor, &g.prop, &g.star, &g.body_lo, &g.motor_lo, &g.prop_lo, &g.box, &g.cylinder, &g.sphere}) {
     glDeleteBuffers(1, &m->vbo);
+    glDeleteBuffers(1, &m->ebo);
     glDeleteVertexArrays(1, &m->vao);
   }
   glDeleteBuffers(1, &g.instance_vbo);
@@ -320,20 +333,26 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
   const std::size_t own_offset = all.size();
   for (const MeshInstance& m : list.meshes) {
     all.push_back(m.instance);
-    if (!g.own_meshes.count(m.mesh)) g.own_meshes.emplace(m.mesh, upload_mesh(flat_shaded(*m.mesh)));
+    if (!g.own_meshes.count(m.mesh)) g.own_meshes.emplace(m.mesh, upload_mesh(*m.mesh));
   }
   glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(Instance)), all.data(), GL_STREAM_DRAW);
+  // The drones' parts are closed (or, the arms, closed where they are seen) and wound outward
+  // (tested): their back faces are always hidden behind their front faces, in the view and from
+  // the light, so they are culled, half the triangles off the rasteriser. The stars (wound inward)
+  // and the obstacles' meshes (from files or assimp, wound as they come) are drawn two-sided.
   const auto draw_group = [&](int k) {
     if (groups[k].empty()) return;
+    if (k != kStar && k < kObstacleBox) glEnable(GL_CULL_FACE);
     bind_instances(*meshes[k], g.instance_vbo, offsets[k]);
-    glDrawArraysInstanced(GL_TRIANGLES, 0, meshes[k]->count, static_cast<GLsizei>(groups[k].size()));
+    glDrawElementsInstanced(GL_TRIANGLES, meshes[k]->count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(groups[k].size()));
+    glDisable(GL_CULL_FACE);
   };
   const auto draw_own_meshes = [&] {
     for (std::size_t k = 0; k < list.meshes.size(); ++k) {
       const MeshGpu& mesh = g.own_meshes.at(list.meshes[k].mesh);
       bind_instances(mesh, g.instance_vbo, own_offset + k);
-      glDrawArraysInstanced(GL_TRIANGLES, 0, mesh.count, 1);
+      glDrawElementsInstanced(GL_TRIANGLES, mesh.count, GL_UNSIGNED_INT, nullptr, 1);
     }
   };
 

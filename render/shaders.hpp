@@ -3,19 +3,20 @@
 
 namespace dronesim::shaders {
 
-// Instanced: per instance a model matrix (locations 2-5), a colour and an emissive factor.
+// Instanced: per instance a model matrix (locations 2-5), a colour and an emissive factor. The
+// meshes are indexed, their vertices shared by the triangles that meet there (positions only), so
+// a vertex is shaded once, not once per triangle: the fragment shader takes the face's normal from
+// the derivatives of the world position instead (the meshes are flat-shaded).
 inline constexpr const char* kMeshVS = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_normal;
 layout(location = 2) in mat4 i_model;
 layout(location = 6) in vec3 i_color;
 layout(location = 7) in float i_emissive;
 uniform mat4 u_view_proj, u_light_vp;
-out vec3 v_normal; out vec3 v_world; out vec4 v_light; out vec3 v_color; out float v_emissive;
+out vec3 v_world; out vec4 v_light; out vec3 v_color; out float v_emissive;
 void main() {
   vec4 w = i_model * vec4(a_pos, 1.0);
   v_world = w.xyz;
-  v_normal = mat3(i_model) * a_normal;
   v_light = u_light_vp * w;
   v_color = i_color;
   v_emissive = i_emissive;
@@ -38,7 +39,7 @@ float shadow() {
 
 // Drones and markers: Lambert + Blinn-Phong, shadowed.
 inline constexpr const char* kMeshFSHead = R"(#version 330 core
-in vec3 v_normal; in vec3 v_world; in vec4 v_light; in vec3 v_color; in float v_emissive;
+in vec3 v_world; in vec4 v_light; in vec3 v_color; in float v_emissive;
 uniform vec3 u_light_dir, u_eye;
 uniform int u_shadows;
 uniform sampler2DShadow u_shadow_map;
@@ -46,7 +47,9 @@ out vec4 frag;
 )";
 inline constexpr const char* kMeshFS = R"(
 void main() {
-  vec3 n = normalize(v_normal);
+  // The face's normal: both screen derivatives of a point on a plane lie in the plane (exact for a
+  // flat triangle, and correct under any scaling of the instance).
+  vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
   vec3 to_eye = normalize(u_eye - v_world);
   if (dot(n, to_eye) < 0.0) n = -n;  // two-sided: the meshes need no consistent winding
   vec3 l = normalize(-u_light_dir);

@@ -6,9 +6,13 @@
 // (or `cmake --build build --target update-goldens`), then look at tests/golden/*.png.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include <epoxy/gl.h>
 
@@ -16,6 +20,7 @@
 #include "render/gl_context.hpp"
 #include "render/image.hpp"
 #include "render/renderer.hpp"
+#include "engine/mesh.hpp"
 #include "engine/runner.hpp"
 #include "engine/world.hpp"
 #include "golden.hpp"
@@ -94,6 +99,37 @@ TEST(Render, TheDroneIsReallyDrawnInItsColour) {
 }
 
 // The comparator, on real renders.
+TEST(Render, TheDronesCulledPartsAreWoundOutward) {
+  // GIVEN the meshes whose back faces the renderer culls (the drones' parts)
+  for (const char* name : {"body", "arm", "motor", "propeller", "body_lo", "motor_lo", "propeller_lo"}) {
+    const TriangleMesh mesh = load_triangle_mesh(default_mesh_dir() + "/" + name + ".obj");
+    ASSERT_GT(mesh.triangles(), 0u) << name;
+    // WHEN their signed volume is summed (the divergence theorem: each counter-clockwise
+    // triangle's tetrahedron with the origin) and each edge is looked for with its reverse
+    double volume = 0.0;
+    std::map<std::pair<std::array<float, 3>, std::array<float, 3>>, int> edges;
+    const std::vector<float>& v = mesh.vertices;
+    for (std::size_t i = 0; i + 8 < v.size(); i += 9) {
+      const Eigen::Vector3d a(v[i], v[i + 1], v[i + 2]), b(v[i + 3], v[i + 4], v[i + 5]), c(v[i + 6], v[i + 7], v[i + 8]);
+      volume += a.dot(b.cross(c)) / 6.0;
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t p = i + 3 * k, q = i + 3 * ((k + 1) % 3);
+        ++edges[{{v[p], v[p + 1], v[p + 2]}, {v[q], v[q + 1], v[q + 2]}}];
+      }
+    }
+    long open = 0;
+    for (const auto& [edge, count] : edges) open += edges.count({edge.second, edge.first}) == 0;
+    // THEN every one encloses a positive volume (faces outward: an inside-out mesh is negative),
+    // and each is closed but the arm, open only at its ends (inside the hub and the motor)
+    EXPECT_GE(volume, 0.0) << name;
+    const std::string n = name;
+    if (n != "propeller_lo") {  // (flat blades drawn two-sided, each face with its reverse: 0)
+      EXPECT_GT(volume, 1e-4) << name;
+    }
+    EXPECT_EQ(open, n == "arm" ? 24 : 0) << name << (n == "arm" ? ": the tube's two end rings of 12 edges" : "");
+  }
+}
+
 TEST(Comparator, IdenticalImagesPass) {
   const Image a = render_scene(golden_scene("closeup"));
   const CompareResult r = compare_images(a, a);
