@@ -90,6 +90,7 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
   const std::size_t n = snap.drones.size();
   groups[kBody].reserve(n);
   for (int k : {kArm, kMotor, kProp}) groups[k].reserve(4 * n);
+  if (look.shadows) out.shadow_groups[kArm].reserve(4 * n);
   const bool seg = options.segmentation;
   // Without shadows a drone outside the view's frustum leaves no trace in it: left out (many
   // small onboard views of a swarm each see a few of its drones). With shadows it may still cast
@@ -103,6 +104,7 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     return z < -r || std::abs(c.x()) > z * tx + r * std::sqrt(1.0 + tx * tx) || std::abs(c.y()) > z * ty + r * std::sqrt(1.0 + ty * ty);
   };
   std::vector<Label> unselected_specks;
+  auto& shadow_groups = out.shadow_groups;
   for (const DroneSnapshot& d : snap.drones) {
     if (static_cast<int>(&d - snap.drones.data()) == options.skip_drone || outside(d)) continue;
     // In a segmentation view every part is its drone's id, unlit.
@@ -119,6 +121,13 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     const double depth = std::max(Camera::kNear, (d.p_W - camera.eye()).dot(forward));
     const double arm_px = d.arm_length * focal_px / depth;
     const bool detailed = arm_px >= kDetailPixels, mid = arm_px < kMidDetailPixels;
+    // The same in the shadow map, by its texels: a propeller spanning less than the PCF kernel
+    // (3 texels) leaves no shape in the shadow, so its motors and propellers are left out; an arm
+    // under kMidDetailPixels texels casts the low-polygon meshes' shadow (the same outline).
+    const bool casts = look.shadows;
+    const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
+    // (What is small on screen casts a shadow small on screen: the view's detail bounds the shadow's.)
+    const bool shadow_mid = mid || d.arm_length * shadow_texels_per_m < kMidDetailPixels;
     const bool own_meshes = d.visuals && !d.visuals->empty();
     if (own_meshes) {
       // The model's own meshes (a URDF's visuals) in place of the hub, arms and propellers.
@@ -128,31 +137,39 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
         out.meshes.push_back({v.mesh, part(m, v.coloured && !d.crashed ? Vec3(v.colour.cast<float>()) : color, 0.0f)});
       }
     } else {
-      groups[mid ? kBodyLo : kBody].push_back(part(transform(R, p, Vec3::Constant(L)), color, 0.0f));
+      const Instance body = part(transform(R, p, Vec3::Constant(L)), color, 0.0f);
+      groups[mid ? kBodyLo : kBody].push_back(body);
+      if (casts) shadow_groups[shadow_mid ? kBodyLo : kBody].push_back(body);
     }
     // Markers go by the view's own pixels (options.height may be a scaled-down render target's).
     if (options.overlays && arm_px * camera.height() / options.height < kMarkerPixels) {
       (d.selected ? out.markers : unselected_specks).push_back({p, color, d.name});
     }
-    // The same in the shadow map: a propeller spanning less than the PCF kernel (3 texels) leaves
-    // no shape in the shadow, so its motors and propellers are left out of the shadow pass.
-    const bool shadow_detailed = d.prop_radius * shadow_texels_per_m >= kShadowDetailTexels;
-    const int motor_group = mid ? (shadow_detailed ? kMotorLo : kMotorLoUnshadowed) : (shadow_detailed ? kMotor : kMotorUnshadowed);
-    const int prop_group = mid ? (shadow_detailed ? kPropLo : kPropLoUnshadowed) : (shadow_detailed ? kProp : kPropUnshadowed);
     for (int r = 0; r < 4 && !own_meshes; ++r) {
       const Vec3 rp = d.rotor_positions.col(r).cast<float>();
       const float yaw = std::atan2(rp.y(), rp.x());
       const float len = rp.head<2>().norm();
       const Eigen::Matrix3f Rz = Eigen::AngleAxisf(yaw, Vec3::UnitZ()).toRotationMatrix();
-      groups[kArm].push_back(part(transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f));
-      if (!detailed) continue;
+      const Instance arm = part(transform(R * Rz, p, Vec3(len, L, L)), Vec3(0.18f, 0.18f, 0.2f), 0.0f);
+      groups[kArm].push_back(arm);
+      if (casts) shadow_groups[kArm].push_back(arm);
+      const bool in_view = detailed, in_shadow = casts && shadow_detailed && detailed;
+      if (!in_view && !in_shadow) continue;
       const Vec3 pod = p + R * rp;
-      groups[motor_group].push_back(part(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f));
+      const Instance motor = part(transform(R, pod, Vec3::Constant(L)), Vec3(0.55f, 0.56f, 0.6f), 0.0f);
       const float angle = static_cast<float>(std::fmod(d.rotor_angles[r], 2.0 * M_PI));
       const Eigen::Matrix3f Rp = R * Eigen::AngleAxisf(angle, Vec3::UnitZ()).toRotationMatrix();
       const float pr = static_cast<float>(d.prop_radius);
       const Vec3 prop_colour = d.spins[r] > 0 ? Vec3(0.08f, 0.08f, 0.1f) : Vec3(0.85f, 0.85f, 0.88f);
-      groups[prop_group].push_back(part(transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f));
+      const Instance prop = part(transform(Rp, pod + R * Vec3(0, 0, 0.1f * L), Vec3(pr, pr, pr)), prop_colour, 0.0f);
+      if (in_view) {
+        groups[mid ? kMotorLo : kMotor].push_back(motor);
+        groups[mid ? kPropLo : kProp].push_back(prop);
+      }
+      if (in_shadow) {
+        shadow_groups[shadow_mid ? kMotorLo : kMotor].push_back(motor);
+        shadow_groups[shadow_mid ? kPropLo : kProp].push_back(prop);
+      }
     }
     if (look.targets && !seg) {
       // The star stands upright and turns to face the camera; waypoints get smaller ones.
@@ -179,15 +196,19 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
   for (const ObstacleSnapshot& o : snap.obstacles) {
     const Mat4 m = transform(o.q_WO.toRotationMatrix().cast<float>(), o.p_W.cast<float>(), o.scale.cast<float>());
     const Instance it = seg ? instance(m, id_colour(o.id), 1.0f) : instance(m, o.color.cast<float>(), 0.0f);
+    const auto add = [&](RenderGroup k) {
+      groups[k].push_back(it);
+      if (look.shadows) shadow_groups[k].push_back(it);
+    };
     switch (o.shape) {
       case ObstacleSnapshot::Shape::box:
-        groups[kObstacleBox].push_back(it);
+        add(kObstacleBox);
         break;
       case ObstacleSnapshot::Shape::cylinder:
-        groups[kObstacleCylinder].push_back(it);
+        add(kObstacleCylinder);
         break;
       case ObstacleSnapshot::Shape::sphere:
-        groups[kObstacleSphere].push_back(it);
+        add(kObstacleSphere);
         break;
       case ObstacleSnapshot::Shape::mesh:
         out.meshes.push_back({o.mesh, it});
@@ -211,30 +232,28 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     return out;
   }
   if (snap.ground && look.shadows && (n > 0 || !snap.obstacles.empty())) {
-    // The drones' shadow footprint on z = 0: each drone's bounding sphere carried down the light
-    // direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach (two
-    // shadow-map texels) plus a margin. Outside it the shadow map holds only the cleared depth,
-    // so the lookup would return 1 exactly: the cheap variant draws the same pixels.
-    {
-      const float reach = 3.0f * 2.0f * radius / static_cast<float>(options.shadow_size) + 0.05f;
-      Eigen::Vector2f lo2 = Eigen::Vector2f::Constant(1e9f), hi2 = Eigen::Vector2f::Constant(-1e9f);
-      for (const DroneSnapshot& d : snap.drones) {
-        const Vec3 p = d.p_W.cast<float>();
-        const float r = static_cast<float>(1.5 * d.arm_length + d.prop_radius) / std::abs(light_dir.z()) + reach;
-        const Eigen::Vector2f c = p.head<2>() + light_dir.head<2>() * (p.z() / -light_dir.z());
-        lo2 = lo2.cwiseMin(c - Eigen::Vector2f::Constant(r));
-        hi2 = hi2.cwiseMax(c + Eigen::Vector2f::Constant(r));
-      }
-      for (const ObstacleSnapshot& o : snap.obstacles) {
-        const Vec3 p = o.p_W.cast<float>();
-        const float r = static_cast<float>(o.bounding_radius) / std::abs(light_dir.z()) + reach;
-        const Eigen::Vector2f c = p.head<2>() + light_dir.head<2>() * (std::max(0.0f, p.z()) / -light_dir.z());
-        lo2 = lo2.cwiseMin(c - Eigen::Vector2f::Constant(r));
-        hi2 = hi2.cwiseMax(c + Eigen::Vector2f::Constant(r));
-      }
-      const float edge = kGroundHalf - 1e-3f;
-      out.shadow_footprint << std::clamp(lo2.x(), -edge, edge), std::clamp(lo2.y(), -edge, edge), std::clamp(hi2.x(), -edge, edge),
-          std::clamp(hi2.y(), -edge, edge);
+    // The casters' shadow footprints on z = 0: each drone's bounding sphere carried down the
+    // light direction, widened by the ellipse's stretch 1 / |l_z| and by the PCF kernel's reach
+    // (two shadow-map texels) plus a margin; the same for each obstacle. Outside them the shadow
+    // map holds only the cleared depth, so the lookup would return 1 exactly: the cheap variant
+    // draws the same pixels. One square each, not their bounding rectangle: a spread-out swarm's
+    // rectangle is mostly ground no shadow falls on.
+    const float reach = 3.0f * 2.0f * radius / static_cast<float>(options.shadow_size) + 0.05f;
+    const float edge = kGroundHalf - 1e-3f;
+    const auto square = [&](const Eigen::Vector2f& c, float r) {
+      const Eigen::Vector2f lo2 = (c.array() - r).cwiseMax(-edge).cwiseMin(edge), hi2 = (c.array() + r).cwiseMax(-edge).cwiseMin(edge);
+      if (hi2.x() > lo2.x() && hi2.y() > lo2.y()) out.shadow_footprints.emplace_back(lo2.x(), lo2.y(), hi2.x(), hi2.y());
+    };
+    out.shadow_footprints.reserve(n + snap.obstacles.size());
+    for (const DroneSnapshot& d : snap.drones) {
+      const Vec3 p = d.p_W.cast<float>();
+      const float r = static_cast<float>(1.5 * d.arm_length + d.prop_radius) / std::abs(light_dir.z()) + reach;
+      square(p.head<2>() + light_dir.head<2>() * (p.z() / -light_dir.z()), r);
+    }
+    for (const ObstacleSnapshot& o : snap.obstacles) {
+      const Vec3 p = o.p_W.cast<float>();
+      const float r = static_cast<float>(o.bounding_radius) / std::abs(light_dir.z()) + reach;
+      square(p.head<2>() + light_dir.head<2>() * (std::max(0.0f, p.z()) / -light_dir.z()), r);
     }
   }
 

@@ -27,9 +27,9 @@ struct Instance {
 };
 static_assert(sizeof(Instance) == 20 * sizeof(float));
 
-/// The instance groups, by mesh. The casters (kShadowCasters) are drawn into the shadow map; the
-/// markers and the motors and propellers too small in the shadow map to leave a shape in it are
-/// not. The *Lo groups are the middle level of detail (the *_lo meshes).
+/// The instance groups, by mesh. The view draws `groups`; the shadow pass draws `shadow_groups`,
+/// the casters at the detail the shadow map resolves (markers cast none). The *Lo groups are the
+/// middle level of detail (the *_lo meshes).
 enum RenderGroup {
   kBody,
   kArm,
@@ -39,17 +39,11 @@ enum RenderGroup {
   kMotorLo,
   kPropLo,
   kStar,
-  kMotorUnshadowed,
-  kPropUnshadowed,
-  kMotorLoUnshadowed,
-  kPropLoUnshadowed,
   kObstacleBox,       ///< the unit cube, scaled to each box
   kObstacleCylinder,  ///< radius 1, height 1 along z
   kObstacleSphere,    ///< radius 1
   kRenderGroups
 };
-inline constexpr RenderGroup kShadowCasters[] = {
-    kBody, kArm, kMotor, kProp, kBodyLo, kMotorLo, kPropLo, kObstacleBox, kObstacleCylinder, kObstacleSphere};
 
 struct TriangleMesh;
 /// An instance of an obstacle's own mesh (drawn and shadowed like the groups).
@@ -78,15 +72,16 @@ struct RenderList {
   Eigen::Vector3f light_dir = Eigen::Vector3f::UnitZ();     ///< the sun's direction (pointing down)
   Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();   ///< the shadow map's projection * view
   float light_radius = 1.0f;                                ///< half the shadow map's side, m
-  std::array<std::vector<Instance>, kRenderGroups> groups;  ///< instances per mesh group
+  std::array<std::vector<Instance>, kRenderGroups> groups;  ///< the view's instances per mesh group
+  std::array<std::vector<Instance>, kRenderGroups> shadow_groups;  ///< the shadow map's (with shadows)
   std::vector<MeshInstance> meshes;                         ///< obstacles with meshes of their own
   bool ground = false;                                      ///< draw the ground plane
   bool sky = true;                                          ///< draw the sky (else the clear colour stays)
   Eigen::Vector3f clear_colour{0.8f, 0.86f, 0.92f};
   bool shadows = false;  ///< run the shadow pass
-  /// The rectangle of the ground (x0, y0, x1, y1, m) that can be in a drone's shadow; empty
-  /// (x1 < x0) without shadows. Outside it the shadow lookup would return 1 exactly.
-  Eigen::Vector4f shadow_footprint{1.0f, 1.0f, -1.0f, -1.0f};
+  /// Squares of the ground (x0, y0, x1, y1, m), one per drone and obstacle, that can be in its
+  /// shadow; none without shadows. Outside them the shadow lookup would return 1 exactly.
+  std::vector<Eigen::Vector4f> shadow_footprints;
   std::vector<LineBatch> lines;  ///< trails, waypoint paths, the wind and push arrows
   std::vector<Label> labels;     ///< the wind arrow's, the targets', the pushes'
   /// Drones whose arm spans under kMarkerPixels on screen (specks), the window rings them: all of
@@ -126,7 +121,8 @@ inline constexpr std::size_t kLabelAllTargets = 8;
 /// A push arrow is this long per weight of the drone pushed, m (at most 4 weights' length).
 inline constexpr float kPushArrowPerWeight = 0.5f;
 /// A propeller whose radius spans fewer shadow-map texels than this (the PCF kernel's width)
-/// leaves its motors and propellers out of the shadow pass.
+/// leaves its motors and propellers out of the shadow pass. Above it, a drone whose arm spans
+/// fewer texels than kMidDetailPixels casts its shadow with the low-polygon meshes.
 inline constexpr double kShadowDetailTexels = 3.0;
 
 RenderList build_render_list(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look, const RenderListOptions& options);

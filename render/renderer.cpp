@@ -270,32 +270,17 @@ void bind_instances(const MeshGpu& mesh, GLuint buffer, std::size_t first) {
   glEnableVertexAttribArray(7);
 }
 
-/// The ground square [-kGroundHalf, kGroundHalf]^2 at z = 0 split into the rectangle `inner`
-/// (x0, y0, x1, y1; the shadow footprint, drawn shadowed) and the ring around it (drawn without
-/// the shadow lookup): 2 + 8 triangles, vertices shared along every edge, so the two parts meet
-/// without a crack or an overlap. Returns the vertex count of the inner part (first in `out`).
-
-int ground_geometry(const Eigen::Vector4f& inner, std::vector<float>& out) {
+/// The ground at z = 0: the square [-kGroundHalf, kGroundHalf]^2 (drawn without the shadow
+/// lookup), then the shadow footprints (drawn over it with the lookup), two triangles each.
+/// Returns the vertex count of the square (first in `out`).
+int ground_geometry(const std::vector<Eigen::Vector4f>& footprints, std::vector<float>& out) {
   out.clear();
-  const float h = kGroundHalf;
-  const Eigen::Vector2f o[4] = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
-  const Eigen::Vector2f i[4] = {{inner[0], inner[1]}, {inner[2], inner[1]}, {inner[2], inner[3]}, {inner[0], inner[3]}};
-  const auto tri = [&](const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c) {
-    out.insert(out.end(), {a.x(), a.y(), 0.0f, b.x(), b.y(), 0.0f, c.x(), c.y(), 0.0f});
+  out.reserve(18 * (footprints.size() + 1));
+  const auto rect = [&](float x0, float y0, float x1, float y1) {
+    out.insert(out.end(), {x0, y0, 0.0f, x1, y0, 0.0f, x1, y1, 0.0f, x0, y0, 0.0f, x1, y1, 0.0f, x0, y1, 0.0f});
   };
-  const bool has_inner = inner[2] > inner[0] && inner[3] > inner[1];
-  if (!has_inner) {
-    tri(o[0], o[1], o[2]);
-    tri(o[0], o[2], o[3]);
-    return 0;
-  }
-  tri(i[0], i[1], i[2]);
-  tri(i[0], i[2], i[3]);
-  for (int k = 0; k < 4; ++k) {  // the trapezoid between outer edge k and inner edge k
-    const int n = (k + 1) % 4;
-    tri(o[k], o[n], i[n]);
-    tri(o[k], i[n], i[k]);
-  }
+  rect(-kGroundHalf, -kGroundHalf, kGroundHalf, kGroundHalf);
+  for (const Eigen::Vector4f& f : footprints) rect(f[0], f[1], f[2], f[3]);
   return 6;
 }
 
@@ -320,15 +305,18 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
   const Mat4& light_vp = list.light_vp;
   const std::size_t n = groups[kBody].size();
 
-  const MeshGpu* meshes[kRenderGroups] = {&g.body,  &g.arm,  &g.motor,    &g.prop,    &g.body_lo, &g.motor_lo, &g.prop_lo, &g.star,
-                                          &g.motor, &g.prop, &g.motor_lo, &g.prop_lo, &g.box,     &g.cylinder, &g.sphere};
-  // One buffer for every instance, group after group, then the obstacles' own meshes.
-  std::size_t offsets[kRenderGroups];
+  const MeshGpu* meshes[kRenderGroups] = {&g.body,    &g.arm,  &g.motor, &g.prop,     &g.body_lo, &g.motor_lo,
+                                          &g.prop_lo, &g.star, &g.box,   &g.cylinder, &g.sphere};
+  // One buffer for every instance: the view's groups, the shadow map's, then the own meshes'.
+  std::size_t offsets[2][kRenderGroups];
   std::vector<Instance> all;
-  all.reserve(5 * n + 16 + list.meshes.size());
-  for (int k = 0; k < kRenderGroups; ++k) {
-    offsets[k] = all.size();
-    all.insert(all.end(), groups[k].begin(), groups[k].end());
+  all.reserve(10 * n + 32 + list.meshes.size());
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int k = 0; k < kRenderGroups; ++k) {
+      offsets[pass][k] = all.size();
+      const std::vector<Instance>& group = pass ? list.shadow_groups[k] : groups[k];
+      all.insert(all.end(), group.begin(), group.end());
+    }
   }
   const std::size_t own_offset = all.size();
   for (const MeshInstance& m : list.meshes) {
@@ -341,11 +329,12 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
   // (tested): their back faces are always hidden behind their front faces, in the view and from
   // the light, so they are culled, half the triangles off the rasteriser. The stars (wound inward)
   // and the obstacles' meshes (from files or assimp, wound as they come) are drawn two-sided.
-  const auto draw_group = [&](int k) {
-    if (groups[k].empty()) return;
+  const auto draw_group = [&](int k, bool shadow_pass) {
+    const std::size_t count = (shadow_pass ? list.shadow_groups[k] : groups[k]).size();
+    if (count == 0) return;
     if (k != kStar && k < kObstacleBox) glEnable(GL_CULL_FACE);
-    bind_instances(*meshes[k], g.instance_vbo, offsets[k]);
-    glDrawElementsInstanced(GL_TRIANGLES, meshes[k]->count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(groups[k].size()));
+    bind_instances(*meshes[k], g.instance_vbo, offsets[shadow_pass ? 1 : 0][k]);
+    glDrawElementsInstanced(GL_TRIANGLES, meshes[k]->count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(count));
     glDisable(GL_CULL_FACE);
   };
   const auto draw_own_meshes = [&] {
@@ -369,7 +358,7 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
     glClear(GL_DEPTH_BUFFER_BIT);
     glUseProgram(g.depth_prog);
     glUniformMatrix4fv(g.depth_light_vp, 1, GL_FALSE, light_vp.data());
-    for (int k : kShadowCasters) draw_group(k);
+    for (int k = 0; k < kRenderGroups; ++k) draw_group(k, true);
     draw_own_meshes();
   }
 
@@ -392,9 +381,8 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
   glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
 
   if (list.ground && !strchr(skip, 'g')) {
-    const Eigen::Vector4f& inner = list.shadow_footprint;
     std::vector<float>& verts = ground_scratch_;
-    const int inner_count = ground_geometry(inner, verts);
+    const int square_count = ground_geometry(list.shadow_footprints, verts);
     glBindVertexArray(g.ground_vao);
     glBindBuffer(GL_ARRAY_BUFFER, g.ground_vbo);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(float)), verts.data(), GL_STREAM_DRAW);
@@ -402,8 +390,8 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
     const Vec3 ground_colour(0.62f, 0.68f, 0.6f);
     for (int shadowed = 0; shadowed < 2; ++shadowed) {
       const Gpu::GroundProgram& gp = g.ground[shadowed];
-      const GLint first = shadowed ? 0 : inner_count;
-      const GLsizei count = shadowed ? inner_count : static_cast<GLsizei>(verts.size() / 3) - inner_count;
+      const GLint first = shadowed ? square_count : 0;
+      const GLsizei count = shadowed ? static_cast<GLsizei>(verts.size() / 3) - square_count : square_count;
       if (count == 0) continue;
       glUseProgram(gp.prog);
       glUniformMatrix4fv(gp.view_proj, 1, GL_FALSE, view_proj.data());
@@ -413,7 +401,16 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
       glUniform1f(gp.diffuse, diffuse);
       glUniform1i(gp.shadows, 1);
       glUniform1i(gp.shadow_map, 0);
+      // The footprints lie on the square just drawn and nothing else is drawn yet: they replace
+      // its pixels whatever the depth (their own triangles' depths differ from the square's in the
+      // last bits), and leave its depth.
+      if (shadowed) {
+        glDepthFunc(GL_ALWAYS);
+        glDepthMask(GL_FALSE);
+      }
       glDrawArrays(GL_TRIANGLES, first, count);
+      glDepthFunc(GL_LESS);
+      glDepthMask(GL_TRUE);
     }
   }
 
@@ -425,7 +422,7 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
   glUniform1i(g.mesh_shadows, list.shadows ? 1 : 0);
   glUniform1i(g.mesh_shadow_map, 0);
   if (!strchr(skip, 'd')) {
-    for (int k = 0; k < kRenderGroups; ++k) draw_group(k);
+    for (int k = 0; k < kRenderGroups; ++k) draw_group(k, false);
     draw_own_meshes();
   }
 

@@ -36,15 +36,49 @@ TEST(RenderList, NearDronesInFullDetailMiddleOnesLowPolyFarOnesAsHubAndArms) {
   ASSERT_EQ(list.groups[kBody].size(), 1u);
   EXPECT_EQ(list.groups[kBodyLo].size(), 2u);
   EXPECT_EQ(list.groups[kArm].size(), 12u);
-  EXPECT_EQ(list.groups[kMotor].size() + list.groups[kMotorUnshadowed].size(), 4u);
-  EXPECT_EQ(list.groups[kProp].size() + list.groups[kPropUnshadowed].size(), 4u);
-  EXPECT_EQ(list.groups[kMotorLo].size() + list.groups[kMotorLoUnshadowed].size(), 4u);
-  EXPECT_EQ(list.groups[kPropLo].size() + list.groups[kPropLoUnshadowed].size(), 4u);
+  EXPECT_EQ(list.groups[kMotor].size(), 4u);
+  EXPECT_EQ(list.groups[kProp].size(), 4u);
+  EXPECT_EQ(list.groups[kMotorLo].size(), 4u);
+  EXPECT_EQ(list.groups[kPropLo].size(), 4u);
   for (const Instance& m : list.groups[kMotor]) EXPECT_LT((translation(m) - Eigen::Vector3f(-3, 0, 1)).norm(), 0.5f);
   for (const Instance& m : list.groups[kMotorLo]) EXPECT_LT((translation(m) - Eigen::Vector3f(3, 0, 1)).norm(), 0.5f);
   // AND the body sits where the drone is, in its colour
   EXPECT_LT((translation(list.groups[kBody][0]) - Eigen::Vector3f(-3, 0, 1)).norm(), 1e-6f);
   EXPECT_FLOAT_EQ(list.groups[kBody][0].color[0], 0.9f);
+}
+
+TEST(RenderList, TheShadowMapGetsTheDetailItsTexelsResolve) {
+  // GIVEN a drone 2 m from the camera (full detail in the view), alone (the light's square is
+  // about 3.4 m: its 0.25 m arm spans some 150 of 2048 texels), and then with a second drone 600 m
+  // off (the square is about 600 m: the arm spans under a texel, the 0.1 m propeller a third)
+  Snapshot alone;
+  alone.drones = {drone({-3, 0, 1})};
+  Snapshot spread = alone;
+  spread.drones.push_back(drone({600, 0, 1}));
+  const RenderList near = build_render_list(alone, camera_at({-5, 0, 1}), CameraDesc{}, RenderListOptions{});
+  const RenderList far = build_render_list(spread, camera_at({-5, 0, 1}), CameraDesc{}, RenderListOptions{});
+  // THEN the view draws the near drone in full detail both times
+  for (const RenderList* l : {&near, &far}) {
+    EXPECT_EQ(l->groups[kBody].size(), 1u);
+    EXPECT_EQ(l->groups[kMotor].size(), 4u);
+    EXPECT_EQ(l->groups[kProp].size(), 4u);
+  }
+  // AND alone it casts its full shape, hub, arms, motors and propellers
+  EXPECT_EQ(near.shadow_groups[kBody].size(), 1u);
+  EXPECT_EQ(near.shadow_groups[kArm].size(), 4u);
+  EXPECT_EQ(near.shadow_groups[kMotor].size(), 4u);
+  EXPECT_EQ(near.shadow_groups[kProp].size(), 4u);
+  // AND in the wide map the low-polygon hub and the arms, no motors or propellers (under the
+  // PCF kernel), for both drones
+  EXPECT_TRUE(far.shadow_groups[kBody].empty());
+  EXPECT_EQ(far.shadow_groups[kBodyLo].size(), 2u);
+  EXPECT_EQ(far.shadow_groups[kArm].size(), 8u);
+  for (RenderGroup k : {kMotor, kProp, kMotorLo, kPropLo, kStar}) EXPECT_TRUE(far.shadow_groups[k].empty()) << k;
+  // WITHOUT shadows nothing is cast
+  CameraDesc look;
+  look.shadows = false;
+  const RenderList none = build_render_list(alone, camera_at({-5, 0, 1}), look, RenderListOptions{});
+  for (const auto& group : none.shadow_groups) EXPECT_TRUE(group.empty());
 }
 
 TEST(RenderList, MarkersAndLinesFollowTheLook) {
@@ -83,30 +117,31 @@ TEST(RenderList, MarkersAndLinesFollowTheLook) {
   EXPECT_TRUE(build_render_list(snap, camera_at({-5, 0, 1}), look, RenderListOptions{}).lines.empty());
 }
 
-TEST(RenderList, ShadowFootprintHoldsEveryDronesShadowAndNothingFar) {
+TEST(RenderList, ShadowFootprintsHoldEachDronesShadowAndNothingBetween) {
   // GIVEN two drones 3 m up, 6 m apart, over the ground
   Snapshot snap;
   snap.drones = {drone({-3, 0, 3}), drone({3, 0, 3})};
   const RenderList list = build_render_list(snap, camera_at({-8, -8, 5}), CameraDesc{}, RenderListOptions{});
-  const Eigen::Vector4f& f = list.shadow_footprint;
-  ASSERT_LT(f[0], f[2]);
-  // THEN each drone's shadow centre (down the light direction onto z = 0) lies inside it
-  for (const DroneSnapshot& d : snap.drones) {
-    const Eigen::Vector3f p = d.p_W.cast<float>();
+  ASSERT_EQ(list.shadow_footprints.size(), 2u);
+  // THEN each drone's shadow centre (down the light direction onto z = 0) lies inside its square,
+  // with room for its shape around it
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Eigen::Vector4f& f = list.shadow_footprints[i];
+    const Eigen::Vector3f p = snap.drones[i].p_W.cast<float>();
     const Eigen::Vector2f c = p.head<2>() + list.light_dir.head<2>() * (p.z() / -list.light_dir.z());
     EXPECT_GT(c.x(), f[0] + 0.3f);
     EXPECT_LT(c.x(), f[2] - 0.3f);
     EXPECT_GT(c.y(), f[1] + 0.3f);
     EXPECT_LT(c.y(), f[3] - 0.3f);
+    // AND it is a metre or so across, not the ground between them
+    EXPECT_LT(f[2] - f[0], 2.0f);
+    EXPECT_LT(f[3] - f[1], 2.0f);
   }
-  // AND it is not the whole ground: a few metres around them
-  EXPECT_LT(f[2] - f[0], 10.0f);
-  EXPECT_LT(f[3] - f[1], 4.0f);
-  // WITHOUT shadows it is empty
+  EXPECT_LT(list.shadow_footprints[0][2], list.shadow_footprints[1][0]);
+  // WITHOUT shadows there are none
   CameraDesc look;
   look.shadows = false;
-  const RenderList none = build_render_list(snap, camera_at({-8, -8, 5}), look, RenderListOptions{});
-  EXPECT_GT(none.shadow_footprint[0], none.shadow_footprint[2]);
+  EXPECT_TRUE(build_render_list(snap, camera_at({-8, -8, 5}), look, RenderListOptions{}).shadow_footprints.empty());
 }
 
 TEST(RenderList, LabelsForTheWindAndTargetsMarkersForSpecksArrowsForPushes) {
