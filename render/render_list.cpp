@@ -55,10 +55,37 @@ Eigen::Vector3f id_colour(int id) {
          255.0f;
 }
 
+/// The fraction of the view's height, from the bottom, under which every pixel's ray meets the
+/// ground square (so no sky shows there), for a camera without roll above the ground; else 0.
+/// Without roll a ray's height component depends on its row only, and rising rows meet the plane
+/// farther away; a row is covered when its highest ray, at either side edge (the horizontal
+/// length is convex across the row), meets z = 0 inside the square.
+float sky_from(const Camera& camera) {
+  const Eigen::Matrix4d V = camera.view();
+  const Eigen::Vector3d right = V.block<1, 3>(0, 0).transpose(), up = V.block<1, 3>(1, 0).transpose(), back = V.block<1, 3>(2, 0).transpose();
+  const Eigen::Vector3d eye = camera.eye();
+  if (std::abs(right.z()) > 1e-9 || up.z() <= 0.0 || eye.z() <= 0.0) return 0.0f;
+  const double ty = std::tan(camera.fov_deg() * M_PI / 360.0), tx = ty * camera.width() / camera.height();
+  const double reach = kGroundHalf - std::max(std::abs(eye.x()), std::abs(eye.y())) - 1.0;  // a metre's margin
+  const int rows = std::max(1, camera.height());
+  const auto covered = [&](double y) {  // y in [-1, 1] (NDC), the top of a row
+    for (double x : {-tx, tx}) {
+      const Eigen::Vector3d ray = -back + right * x + up * (y * ty);
+      if (ray.z() >= 0.0) return false;
+      if (eye.z() / -ray.z() * ray.head<2>().norm() > reach) return false;
+    }
+    return true;
+  };
+  int row = 0;  // rows from the bottom whose tops are covered
+  while (row < rows && covered(2.0 * (row + 1) / rows - 1.0)) ++row;
+  return static_cast<float>(row) / static_cast<float>(rows);
+}
+
 RenderList build_render_list(const Snapshot& snap, const Camera& camera, const CameraDesc& look, const RenderListOptions& options) {
   RenderList out;
   const Vec3 eye = out.eye = camera.eye().cast<float>();
   out.view_proj = (camera.projection() * camera.view()).cast<float>();
+  if (snap.ground) out.sky_from = sky_from(camera);
 
   // Light: a sun from above, its orthographic view covering every drone and target.
   Vec3 lo = Vec3::Constant(1e9f), hi = Vec3::Constant(-1e9f);

@@ -77,6 +77,9 @@ struct RenderList {
   std::vector<MeshInstance> meshes;                         ///< obstacles with meshes of their own
   bool ground = false;                                      ///< draw the ground plane
   bool sky = true;                                          ///< draw the sky (else the clear colour stays)
+  /// The fraction of the view's height, from its bottom, under which the ground covers every
+  /// pixel (the sky pass is scissored to the rest); 0 where that is not known (a rolled camera).
+  float sky_from = 0.0f;
   Eigen::Vector3f clear_colour{0.8f, 0.86f, 0.92f};
   bool shadows = false;  ///< run the shadow pass
   /// Squares of the ground (x0, y0, x1, y1, m), one per drone and obstacle, that can be in its

@@ -433,8 +433,14 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
     glUniformMatrix4fv(g.sky_inv_view_proj, 1, GL_FALSE, inv.data());
     glDepthFunc(GL_LEQUAL);
     glDepthMask(GL_FALSE);
+    // Only the rows above where the ground covers the view: below, every fragment would fail the
+    // depth test, and software GL still walks each of their blocks (a row's margin kept).
+    const int covered = std::max(0, static_cast<int>(std::floor(list.sky_from * static_cast<float>(height))) - 1);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(0, covered, width, height - covered);
     glBindVertexArray(g.empty_vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDisable(GL_SCISSOR_TEST);
     glDepthMask(GL_TRUE);
     glDepthFunc(GL_LESS);
   }

@@ -2,6 +2,10 @@
 // of detail, markers, the light and the ground's shadow footprint, the lines.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "render/camera.hpp"
 #include "render/render_list.hpp"
 
 using namespace dronesim;
@@ -79,6 +83,40 @@ TEST(RenderList, TheShadowMapGetsTheDetailItsTexelsResolve) {
   look.shadows = false;
   const RenderList none = build_render_list(alone, camera_at({-5, 0, 1}), look, RenderListOptions{});
   for (const auto& group : none.shadow_groups) EXPECT_TRUE(group.empty());
+}
+
+TEST(RenderList, TheSkyIsDrawnOnlyAboveWhereTheGroundCoversTheView) {
+  // GIVEN the click demo's camera (4 m up, looking down at the drones) over the ground
+  Snapshot snap;
+  snap.ground = true;
+  const Camera camera(Eigen::Vector3d(-4.5, -5.5, 4.0), Eigen::Vector3d(0, 0, 1), 55.0, 870, 800);
+  const float from = build_render_list(snap, camera, CameraDesc{}, RenderListOptions{}).sky_from;
+  // THEN most of the view is ground
+  EXPECT_GT(from, 0.6f);
+  EXPECT_LT(from, 0.95f);
+  // AND every ray under that row (on a grid, with the view's corners) meets z = 0 inside the
+  // ground square, while some ray a few rows above it does not
+  const Eigen::Matrix4d inv = (camera.projection() * camera.view()).inverse();
+  const auto hits_ground = [&](double x, double y) {  // NDC
+    const Eigen::Vector4d n = inv * Eigen::Vector4d(x, y, -1, 1), f = inv * Eigen::Vector4d(x, y, 1, 1);
+    const Eigen::Vector3d a = n.head<3>() / n.w(), d = f.head<3>() / f.w() - a;
+    if (d.z() >= 0) return false;
+    const Eigen::Vector3d p = a + d * (-a.z() / d.z());
+    return std::max(std::abs(p.x()), std::abs(p.y())) < kGroundHalf;
+  };
+  const double top = 2.0 * from - 1.0;
+  for (int i = 0; i <= 20; ++i) {
+    for (int j = 0; j <= 20; ++j) EXPECT_TRUE(hits_ground(-1.0 + 0.1 * i, -1.0 + (top + 1.0) * j / 20.0)) << i << " " << j;
+  }
+  bool sky_above = false;
+  for (int i = 0; i <= 20; ++i) sky_above = sky_above || !hits_ground(-1.0 + 0.1 * i, top + 2.0 * 4 / 800);
+  EXPECT_TRUE(sky_above) << "within four rows of the cut, the sky shows";
+  // WITHOUT a ground, or for a rolled camera, the sky is drawn everywhere
+  snap.ground = false;
+  EXPECT_EQ(build_render_list(snap, camera, CameraDesc{}, RenderListOptions{}).sky_from, 0.0f);
+  snap.ground = true;
+  const Camera rolled(Eigen::Vector3d(-4.5, -5.5, 4.0), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, 0, 1).normalized(), 55.0, 870, 800, 0.05, 500.0);
+  EXPECT_EQ(build_render_list(snap, rolled, CameraDesc{}, RenderListOptions{}).sky_from, 0.0f);
 }
 
 TEST(RenderList, MarkersAndLinesFollowTheLook) {
