@@ -284,6 +284,37 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     }
   }
 
+  if (out.shadows) {
+    // The shadow map's region the passes read (RenderList::shadow_region): the light's view is
+    // orthographic, so a sphere of radius r is a disc of r / light_radius in its coordinates.
+    Eigen::Vector2f lo2 = Eigen::Vector2f::Constant(1e9f), hi2 = Eigen::Vector2f::Constant(-1e9f);
+    const auto cover = [&](const Vec3& p, float r) {
+      const Eigen::Vector4f q = out.light_vp * p.homogeneous();
+      const float rr = r / out.light_radius;
+      lo2 = lo2.cwiseMin((q.head<2>().array() - rr).matrix());
+      hi2 = hi2.cwiseMax((q.head<2>().array() + rr).matrix());
+    };
+    for (const DroneSnapshot& d : snap.drones) {
+      // (A model's own meshes may reach past the arms: twice the sphere.)
+      const bool own = d.visuals && !d.visuals->empty();
+      cover(d.p_W.cast<float>(), static_cast<float>((own ? 2.0 : 1.0) * (1.5 * d.arm_length + d.prop_radius)));
+    }
+    for (const ObstacleSnapshot& o : snap.obstacles) cover(o.p_W.cast<float>(), static_cast<float>(o.bounding_radius));
+    for (const Eigen::Vector4f& f : out.shadow_footprints) {
+      for (const Vec3& c : {Vec3(f[0], f[1], 0), Vec3(f[2], f[1], 0), Vec3(f[0], f[3], 0), Vec3(f[2], f[3], 0)}) cover(c, 0.0f);
+    }
+    for (const Instance& star : groups[kStar]) {
+      const Mat4 m = Eigen::Map<const Mat4>(star.model);
+      cover(m.block<3, 1>(0, 3), m.block<3, 1>(0, 0).norm() + m.block<3, 1>(0, 1).norm() + m.block<3, 1>(0, 2).norm());
+    }
+    // The 3x3 PCF kernel of bilinear taps reads two texels past its centre; one more for rounding.
+    const float margin = 3.0f * 2.0f / static_cast<float>(options.shadow_size);
+    if (hi2.x() >= lo2.x()) {
+      out.shadow_region << std::max(-1.0f, lo2.x() - margin), std::max(-1.0f, lo2.y() - margin), std::min(1.0f, hi2.x() + margin),
+          std::min(1.0f, hi2.y() + margin);
+    }
+  }
+
   if (look.trails) {
     for (std::size_t i = 0; i < snap.trails.size() && i < n; ++i) {
       if (snap.trails[i].size() < 2) continue;

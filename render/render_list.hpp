@@ -85,6 +85,11 @@ struct RenderList {
   /// Squares of the ground (x0, y0, x1, y1, m), one per drone and obstacle, that can be in its
   /// shadow; none without shadows. Outside them the shadow lookup would return 1 exactly.
   std::vector<Eigen::Vector4f> shadow_footprints;
+  /// The part of the shadow map (x0, y0, x1, y1 in its normalised coordinates, [-1, 1]) that
+  /// the passes can read: the casters, the footprints and the stars (which are lit too), plus
+  /// the PCF kernel's reach. The shadow pass clears and draws only this part; the rest of the map
+  /// is never read.
+  Eigen::Vector4f shadow_region{-1.0f, -1.0f, 1.0f, 1.0f};
   std::vector<LineBatch> lines;  ///< trails, waypoint paths, the wind and push arrows
   std::vector<Label> labels;     ///< the wind arrow's, the targets', the pushes'
   /// Drones whose arm spans under kMarkerPixels on screen (specks), the window rings them: all of

@@ -355,11 +355,22 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
   if (list.shadows && !strchr(skip, 's')) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
     glViewport(0, 0, options_.shadow_size, options_.shadow_size);
+    // Only the region the passes read is cleared and drawn (software GL clears and walks every
+    // tile it touches; for a few drones most of the map is ground without a shadow).
+    const float size = static_cast<float>(options_.shadow_size);
+    const Eigen::Vector4f& r = list.shadow_region;
+    const int x0 = std::max(0, static_cast<int>(std::floor((r[0] + 1.0f) * 0.5f * size)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((r[1] + 1.0f) * 0.5f * size)));
+    const int x1 = std::min(options_.shadow_size, static_cast<int>(std::ceil((r[2] + 1.0f) * 0.5f * size)));
+    const int y1 = std::min(options_.shadow_size, static_cast<int>(std::ceil((r[3] + 1.0f) * 0.5f * size)));
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
     glClear(GL_DEPTH_BUFFER_BIT);
     glUseProgram(g.depth_prog);
     glUniformMatrix4fv(g.depth_light_vp, 1, GL_FALSE, light_vp.data());
     for (int k = 0; k < kRenderGroups; ++k) draw_group(k, true);
     draw_own_meshes();
+    glDisable(GL_SCISSOR_TEST);
   }
 
   // Main pass.

@@ -130,6 +130,44 @@ TEST(Render, TheDronesCulledPartsAreWoundOutward) {
   }
 }
 
+TEST(Render, TheShadowMapOutsideItsRegionIsNeverRead) {
+  // GIVEN a renderer that has drawn nine drones spread over 8 m (its shadow map cleared and
+  // drawn over most of its area), and one that has drawn nothing yet (its map never written)
+  const auto snapshot = [](int n, double spread) {
+    Snapshot snap;
+    snap.ground = true;
+    for (int i = 0; i < n; ++i) {
+      DroneSnapshot d;
+      d.p_W = Eigen::Vector3d(spread * (i % 3 - 1), spread * (i / 3 - 1), 1.0 + 0.2 * i);
+      d.target = d.p_W + Eigen::Vector3d(0.5, 0, 0);
+      d.arm_length = 0.2;
+      d.prop_radius = 0.08;
+      d.color = Eigen::Vector3d(0.9, 0.3, 0.2);
+      for (int r = 0; r < 4; ++r) d.rotor_positions.col(r) = 0.2 * Eigen::Vector3d(std::cos(r * M_PI / 2 + M_PI / 4), std::sin(r * M_PI / 2 + M_PI / 4), 0);
+      snap.drones.push_back(d);
+    }
+    return snap;
+  };
+  const Camera camera(Eigen::Vector3d(-3, -4, 3), Eigen::Vector3d(0, 0, 1), 55.0, 400, 300);
+  gl();  // the program's context
+  Renderer used{RenderOptions{400, 300}, default_mesh_dir()};
+  used.render(snapshot(9, 4.0), camera, CameraDesc{});
+  Renderer fresh{RenderOptions{400, 300}, default_mesh_dir()};
+  // WHEN both draw one drone (its map's region a small part of the map)
+  const Snapshot one = snapshot(1, 0.0);
+  const RenderList list = fresh.render_list(one, camera, CameraDesc{});
+  EXPECT_LT((list.shadow_region[2] - list.shadow_region[0]) * (list.shadow_region[3] - list.shadow_region[1]), 0.5f * 4.0f);
+  const Image a = used.render(one, camera, CameraDesc{}), b = fresh.render(one, camera, CameraDesc{});
+  // THEN the images are the same pixels (what lies outside the region, old shadows or nothing
+  // at all, never reaches the image), and the drone's shadow is in both
+  EXPECT_TRUE(compare_images(a, b, CompareOptions{0, 0, 0.0}).pass);
+  long dark = 0;
+  for (int y = 150; y < 300; ++y) {
+    for (int x = 0; x < 400; ++x) dark += a.at(x, y)[1] < 90;
+  }
+  EXPECT_GT(dark, 20) << "a shadow on the ground";
+}
+
 TEST(Comparator, IdenticalImagesPass) {
   const Image a = render_scene(golden_scene("closeup"));
   const CompareResult r = compare_images(a, a);
