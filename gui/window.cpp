@@ -346,6 +346,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     loop.software_gl = renderer_name.find("llvmpipe") != std::string::npos || renderer_name.find("softpipe") != std::string::npos;
   }
   loop.auto_scale = options.render_scale <= 0.0 && loop.software_gl;
+  loop.panel_backdrop_cleared = true;  // the window clears the panel's strip to panel_backdrop()
   loop.render_scale = options.render_scale > 0.0 ? options.render_scale : 1.0;
   const auto scaled = [&](int pixels) { return std::max(1, static_cast<int>(std::lround(pixels * loop.render_scale))); };
   Trails trails;
@@ -422,23 +423,7 @@ int run_window(const Scene& scene, const GuiOptions& options) {
       marks.drag_to = Eigen::Vector2d(x, y) * callbacks.scale;
       pull(input, *callbacks.dragged, camera, *marks.drag_to);
     }
-    // Profiling: DRONESIM_SKIP_PASSES with i leaves out the ImGui pass (renderer.cpp has the others).
-    static const char* skip = std::getenv("DRONESIM_SKIP_PASSES") ? std::getenv("DRONESIM_SKIP_PASSES") : "";
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glViewport(0, 0, fb_w, fb_h);
-    // The panel's strip only: the view covers the rest.
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(view_width(fb_w), 0, std::max(0, fb_w - view_width(fb_w)), fb_h);
-    const std::array<float, 3> backdrop = panel_backdrop();
-    glClearColor(backdrop[0], backdrop[1], backdrop[2], 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
-    loop.panel_backdrop_cleared = true;
-    glDisable(GL_SCISSOR_TEST);
-    if (direct) renderer.draw_to_window(list, view_width(fb_w), fb_h);
-    else renderer.blit_to_window(view_width(fb_w), fb_h);
-    glViewport(0, 0, fb_w, fb_h);
-
-    phases.mark(FramePhases::kView, now);
+    // The panel, built on the CPU (ImGui::Render makes its draw lists; GL draws them below).
     ImGui_ImplOpenGL3_NewFrame();
     if (frames == 0) nearest_font_sampling(io);
     ImGui_ImplGlfw_NewFrame();
@@ -450,7 +435,31 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     if (inset && !input.selection().empty()) inset->draw(input.selection().front());
     ImGui::Render();
     phases.mark(FramePhases::kPanelBuild, now);
+    // The frame before is shown only now, after this frame's CPU work: on software GL its pixels
+    // were being rasterised meanwhile (the swap waits for them), where showing it at its end made
+    // the rasteriser's threads wait for this CPU work and the CPU for them, in turn.
+    if (frames > 0) glfwSwapBuffers(window);
+    phases.mark(FramePhases::kSwap, now);
+
+    // Profiling: DRONESIM_SKIP_PASSES with i leaves out the ImGui pass (renderer.cpp has the others).
+    static const char* skip = std::getenv("DRONESIM_SKIP_PASSES") ? std::getenv("DRONESIM_SKIP_PASSES") : "";
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, fb_w, fb_h);
+    // The panel's strip only: the view covers the rest.
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(view_width(fb_w), 0, std::max(0, fb_w - view_width(fb_w)), fb_h);
+    const std::array<float, 3> backdrop = panel_backdrop();
+    glClearColor(backdrop[0], backdrop[1], backdrop[2], 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+    if (direct) renderer.draw_to_window(list, view_width(fb_w), fb_h);
+    else renderer.blit_to_window(view_width(fb_w), fb_h);
+    glViewport(0, 0, fb_w, fb_h);
+
+    phases.mark(FramePhases::kView, now);
     if (!std::strchr(skip, 'i')) ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    // Queued now, rasterised while the next frame is simulated and its panel built on the CPU.
+    glFlush();
 
     ++frames;
     ++fps_frames;
@@ -474,9 +483,8 @@ int run_window(const Scene& scene, const GuiOptions& options) {
       input.set_note(save_screenshot(read_window(fb_w, fb_h), options.out_dir, scene.name, ++screenshots));
     }
     phases.mark(FramePhases::kPanelDraw, now);
-    glfwSwapBuffers(window);
-    phases.mark(FramePhases::kSwap, now);
   }
+  if (frames > 0) glfwSwapBuffers(window);  // the last frame, shown
   phases.print(io.MetricsRenderVertices, io.MetricsRenderIndices);
   on_display_lost({});
   const double elapsed = now() - start;
