@@ -58,9 +58,9 @@ struct ViewMarks {
 /// [kMinWidth, kMaxWidth] (and never more than half the window).
 float panel_width(int window_width);
 
-/// The panel's background as it shows over the window's clear colour (the style's WindowBg, alpha
-/// blended over kPanelStripClear): what the window clears the panel's strip to when it draws the
-/// background for the panel (LoopState::panel_backdrop_cleared). Needs a current ImGui context.
+/// The panel's background as it showed over the window's old clear colour (the style's WindowBg,
+/// alpha blended over (0.1, 0.1, 0.12)): what the window clears the panel's strip to when it draws
+/// the background for the panel (LoopState::panel_backdrop_cleared). Needs a current ImGui context.
 std::array<float, 3> panel_backdrop();
 
 /// The panel listens to the session (its owner adds it, as the Interaction): the plots take every

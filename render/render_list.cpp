@@ -48,12 +48,18 @@ LineBatch arrow(const Vec3& a, const Vec3& b, float head, const Vec3& colour) {
   return out;
 }
 
+
 }  // namespace
 
 Eigen::Vector3f id_colour(int id) {
   return Eigen::Vector3f(static_cast<float>(id & 0xff), static_cast<float>((id >> 8) & 0xff), static_cast<float>((id >> 16) & 0xff)) /
          255.0f;
 }
+
+namespace {
+
+/// A drone's bounding sphere about its centre, m: its arms, and its propellers past them.
+double drone_radius(const DroneSnapshot& d) { return 1.5 * d.arm_length + d.prop_radius; }
 
 /// The fraction of the view's height, from the bottom, under which every pixel's ray meets the
 /// ground square (so no sky shows there), for a camera without roll above the ground; else 0.
@@ -80,6 +86,8 @@ float sky_from(const Camera& camera) {
   while (row < rows && covered(2.0 * (row + 1) / rows - 1.0)) ++row;
   return static_cast<float>(row) / static_cast<float>(rows);
 }
+
+}  // namespace
 
 RenderList build_render_list(const Snapshot& snap, const Camera& camera, const CameraDesc& look, const RenderListOptions& options) {
   RenderList out;
@@ -127,7 +135,7 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
   const auto outside = [&](const DroneSnapshot& d) {
     if (look.shadows) return false;
     const Eigen::Vector3d c = (view * d.p_W.homogeneous()).head<3>();
-    const double z = -c.z(), r = 1.5 * d.arm_length + d.prop_radius;
+    const double z = -c.z(), r = drone_radius(d);
     return z < -r || std::abs(c.x()) > z * tx + r * std::sqrt(1.0 + tx * tx) || std::abs(c.y()) > z * ty + r * std::sqrt(1.0 + ty * ty);
   };
   std::vector<Label> unselected_specks;
@@ -274,7 +282,7 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     out.shadow_footprints.reserve(n + snap.obstacles.size());
     for (const DroneSnapshot& d : snap.drones) {
       const Vec3 p = d.p_W.cast<float>();
-      const float r = static_cast<float>(1.5 * d.arm_length + d.prop_radius) / std::abs(light_dir.z()) + reach;
+      const float r = static_cast<float>(drone_radius(d)) / std::abs(light_dir.z()) + reach;
       square(p.head<2>() + light_dir.head<2>() * (p.z() / -light_dir.z()), r);
     }
     for (const ObstacleSnapshot& o : snap.obstacles) {
@@ -297,7 +305,7 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     for (const DroneSnapshot& d : snap.drones) {
       // (A model's own meshes may reach past the arms: twice the sphere.)
       const bool own = d.visuals && !d.visuals->empty();
-      cover(d.p_W.cast<float>(), static_cast<float>((own ? 2.0 : 1.0) * (1.5 * d.arm_length + d.prop_radius)));
+      cover(d.p_W.cast<float>(), static_cast<float>((own ? 2.0 : 1.0) * drone_radius(d)));
     }
     for (const ObstacleSnapshot& o : snap.obstacles) cover(o.p_W.cast<float>(), static_cast<float>(o.bounding_radius));
     for (const Eigen::Vector4f& f : out.shadow_footprints) {

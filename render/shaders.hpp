@@ -51,7 +51,7 @@ void main() {
   // flat triangle, and correct under any scaling of the instance).
   vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
   vec3 to_eye = normalize(u_eye - v_world);
-  if (dot(n, to_eye) < 0.0) n = -n;  // two-sided: the meshes need no consistent winding
+  if (dot(n, to_eye) < 0.0) n = -n;  // the derivatives' normal may face either way: toward the eye
   vec3 l = normalize(-u_light_dir);
   float diffuse = max(dot(n, l), 0.0);
   float spec = pow(max(dot(n, normalize(l + to_eye)), 0.0), 32.0) * 0.25;

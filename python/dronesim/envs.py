@@ -784,13 +784,12 @@ class ParallelEnv:
         obs, reward, term, trunc, wterm, wtrunc, _ = self.env.core.step(a.reshape(1, self.env.n, k))
         d = self.env.core.details()
         o = obs[0]
-        live = [(n, self.possible_agents.index(n)) for n in self.agents]
-        out_obs = {n: o[i] for n, i in live}
-        rewards = {n: float(reward[0, i]) for n, i in live}
-        terms = {n: bool(term[0, i]) for n, i in live}
-        truncs = {n: bool(trunc[0, i]) or bool(wtrunc[0]) for n, i in live}
-        infos = {n: {"distance": float(d["distance"][0, i]), "crashed": bool(d["crashed"][0, i])} for n, i in live}
-        live = [n for n, _ in live]
+        live = {n: self.possible_agents.index(n) for n in self.agents}  # name -> drone index
+        out_obs = {n: o[i] for n, i in live.items()}
+        rewards = {n: float(reward[0, i]) for n, i in live.items()}
+        terms = {n: bool(term[0, i]) for n, i in live.items()}
+        truncs = {n: bool(trunc[0, i]) or bool(wtrunc[0]) for n, i in live.items()}
+        infos = {n: {"distance": float(d["distance"][0, i]), "crashed": bool(d["crashed"][0, i])} for n, i in live.items()}
         self.agents = [n for n in live if not (terms[n] or truncs[n])]
         return out_obs, rewards, terms, truncs, infos
 
