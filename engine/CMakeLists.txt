@@ -2,6 +2,7 @@
 add_library(dronesim_engine
   scene.cpp
   world.cpp
+  flight_world.cpp
   parallel.cpp
   telemetry.cpp
   session.cpp

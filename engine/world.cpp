@@ -90,7 +90,7 @@ void World::build() {
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
-  dynamics_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), collision_config_.get());
+  dynamics_ = std::make_unique<FlightDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), collision_config_.get());
   dynamics_->setGravity(btVector3(0, 0, -scene.world.gravity));
 
   if (scene.world.ground) {

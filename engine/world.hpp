@@ -27,6 +27,7 @@
 #include "drones/quadrotor.hpp"
 #include "engine/downwash.hpp"
 #include "engine/dryden.hpp"
+#include "engine/flight_world.hpp"
 #include "engine/obstacles.hpp"
 #include "engine/parallel.hpp"
 #include "engine/random.hpp"
