@@ -1,5 +1,5 @@
 // Physics: free fall, hover, rotor imbalance against an independent Newton-Euler RK4,
-// forces applied once per step, crash handling, determinism.
+// forces applied once per step, crash handling, determinism; the trimmed Bullet world against Bullet's own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -383,4 +383,89 @@ TEST(Faults, ALostPropellerLeavesThreeRotorsOfThrustAndAStuckMotorIgnoresItsComm
   c.run(0.5);  // 25 motor time constants
   EXPECT_NEAR(c.quad.rotor_speeds()[2], 500.0, 1e-6);
   EXPECT_NEAR(c.quad.rotor_speeds()[0], 0.0, 1e-6);
+}
+
+namespace {
+
+/// A small Bullet scene stepped by world type W: a tumbling box dropped onto a slab, a second box
+/// thrown into it, a damped box, and a fast sphere fired at a thin wall (with a CCD threshold
+/// when `ccd`). Returns, per step, 18 numbers per dynamic body (per row: the basis row, the
+/// origin's, the linear and the angular velocity's coordinate), the sphere's last.
+template <class W>
+std::vector<double> bullet_scene_trace(bool ccd, int steps) {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  W world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, -9.81));
+  btBoxShape slab(btVector3(50, 50, 1)), box(btVector3(0.1, 0.1, 0.03)), wall(btVector3(0.01, 2, 2));
+  btSphereShape ball(0.01);
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  const auto add = [&](btCollisionShape* shape, double mass, const btVector3& p) -> btRigidBody& {
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
+    info.m_startWorldTransform.setOrigin(p);
+    bodies.push_back(std::make_unique<btRigidBody>(info));
+    bodies.back()->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(bodies.back().get());
+    return *bodies.back();
+  };
+  add(&slab, 0, btVector3(0, 0, -1));
+  btRigidBody& tumbler = add(&box, 0.03, btVector3(0, 0, 0.5));
+  tumbler.setAngularVelocity(btVector3(8, -5, 20));
+  btRigidBody& thrown = add(&box, 0.03, btVector3(-1, 0, 0.3));
+  thrown.setLinearVelocity(btVector3(4, 0, 1));
+  thrown.setAngularVelocity(btVector3(0, 30, 0));
+  btRigidBody& damped = add(&box, 0.03, btVector3(2, 2, 1));
+  damped.setDamping(0.3, 0.5);
+  damped.setAngularVelocity(btVector3(3, 3, 3));
+  add(&wall, 0, btVector3(5, 0, 1));
+  btRigidBody& bullet = add(&ball, 0.001, btVector3(4, 0, 1));
+  bullet.setLinearVelocity(btVector3(200, 0, 0));  // 20 cm a step at 1 kHz: through a 2 cm wall without CCD
+  if (ccd) {
+    bullet.setCcdMotionThreshold(0.005);
+    bullet.setCcdSweptSphereRadius(0.01);
+  }
+  std::vector<double> trace;
+  for (int k = 0; k < steps; ++k) {
+    world.stepSimulation(1e-3, 0);
+    for (const auto& b : bodies) {
+      if (b->isStaticObject()) continue;
+      const btTransform& T = b->getWorldTransform();
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) trace.push_back(T.getBasis()[r][c]);
+        trace.push_back(T.getOrigin()[r]);
+        trace.push_back(b->getLinearVelocity()[r]);
+        trace.push_back(b->getAngularVelocity()[r]);
+      }
+    }
+  }
+  for (const auto& b : bodies) world.removeRigidBody(b.get());
+  return trace;
+}
+
+}  // namespace
+
+TEST(FlightWorld, StepsEveryBodyBitForBitAsBulletsOwnWorld) {
+  // GIVEN bodies that tumble, collide, land, are damped and (one) use CCD against a thin wall
+  // WHEN the same scene is stepped 1500 times in Bullet's world and in the simulator's
+  const std::vector<double> bullet = bullet_scene_trace<btDiscreteDynamicsWorld>(true, 1500);
+  const std::vector<double> ours = bullet_scene_trace<FlightDynamicsWorld>(true, 1500);
+  // THEN every transform and velocity is the same to the bit, step by step
+  ASSERT_EQ(bullet.size(), ours.size());
+  for (std::size_t k = 0; k < bullet.size(); ++k) {
+    ASSERT_EQ(bullet[k], ours[k]) << "value " << k % 72 << " of step " << k / 72;
+  }
+  EXPECT_EQ(bullet_scene_trace<btDiscreteDynamicsWorld>(false, 300), bullet_scene_trace<FlightDynamicsWorld>(false, 300));
+}
+
+TEST(FlightWorld, TheCcdBodyIsStoppedByTheWallItWouldOtherwiseTunnelThrough) {
+  // The scene above exercises CCD: with a CCD threshold the ball stays before the wall's face
+  // (x = 4.99), without one it passes through. (Its predictive contacts, which this world runs
+  // for CCD bodies only, are what the bit-for-bit comparison above checks.)
+  const auto ball_x = [](const std::vector<double>& trace) { return trace[trace.size() - 18 + 3]; };
+  EXPECT_LT(ball_x(bullet_scene_trace<FlightDynamicsWorld>(true, 100)), 4.99);
+  EXPECT_GT(ball_x(bullet_scene_trace<FlightDynamicsWorld>(false, 100)), 5.01);
 }
