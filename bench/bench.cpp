@@ -122,13 +122,17 @@ void BM_RawBullet(benchmark::State& state) {
 
 /// Full over floor, timed in alternating slices of 10 steps each so that the machine's drifts
 /// in speed (shared, noisy hosts) fall on both alike.
-void full_over_raw(benchmark::State& state, bool downwash) {
+/// With telemetry, a row per drone every 10th tick (100 Hz) goes to a file, as `dronesim run` writes it.
+void full_over_raw(benchmark::State& state, bool downwash, bool telemetry) {
   const int n = static_cast<int>(state.range(0));
   RawWorld raw(n);
   Scene s = swarm(n, 1000, 500, 250);
   s.world.wind.velocity = {1.0, 0.0, 0.0};
   s.world.downwash.enabled = downwash;
   World full(s, 0);
+  std::unique_ptr<TelemetryWriter> log;
+  const std::string path = (std::filesystem::temp_directory_path() / "dronesim_bench_paired.csv").string();
+  if (telemetry) log = std::make_unique<TelemetryWriter>(path);
   double t_raw = 0.0, t_full = 0.0;
   using clock = std::chrono::steady_clock;
   for (auto _ : state) {
@@ -136,6 +140,7 @@ void full_over_raw(benchmark::State& state, bool downwash) {
     for (int k = 0; k < 10; ++k) raw.step();
     auto t1 = clock::now();
     for (int k = 0; k < 10; ++k) full.step();
+    if (log) log->write(full);
     auto t2 = clock::now();
     t_raw += std::chrono::duration<double>(t1 - t0).count();
     t_full += std::chrono::duration<double>(t2 - t1).count();
@@ -144,11 +149,14 @@ void full_over_raw(benchmark::State& state, bool downwash) {
   state.counters["raw_us"] = 1e6 * t_raw / drone_steps;
   state.counters["full_us"] = 1e6 * t_full / drone_steps;
   state.counters["ratio"] = t_full / t_raw;
+  log.reset();
 }
 
-void BM_FullOverRaw(benchmark::State& state) { full_over_raw(state, false); }
+void BM_FullOverRaw(benchmark::State& state) { full_over_raw(state, false, false); }
+/// The same with telemetry at 100 Hz (what `dronesim run` does).
+void BM_FullOverRawTelemetry(benchmark::State& state) { full_over_raw(state, false, true); }
 /// The same with downwash between the drones (its grid is searched for every drone, every step).
-void BM_FullOverRawDownwash(benchmark::State& state) { full_over_raw(state, true); }
+void BM_FullOverRawDownwash(benchmark::State& state) { full_over_raw(state, true, false); }
 
 /// Would splitting one world into independent Bullet worlds pay on two cores (issue: contact
 /// islands that cannot interact within a step, re-partitioned as drones move)? The best case of
@@ -359,6 +367,7 @@ class TableReporter : public benchmark::ConsoleReporter {
 
 BENCHMARK(BM_RawBullet)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullOverRaw)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FullOverRawTelemetry)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FullOverRawDownwash)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SplitWorlds)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Full)->Arg(1)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();

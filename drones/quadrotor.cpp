@@ -64,14 +64,13 @@ void Quadrotor::set_plant(const QuadrotorModel& plant) {
   set_motor_lag();
 }
 
-ctrl::State Quadrotor::state() const {
-  const btTransform& T = body_->getWorldTransform();
+ctrl::State Quadrotor::state_of(const StateSample& x) {
   ctrl::State s;
-  s.p_W = to_eigen(T.getOrigin());
-  s.q_WB = to_eigen(T.getRotation());
-  if (s.q_WB.dot(q_ref_) < 0.0) s.q_WB.coeffs() = -s.q_WB.coeffs();
-  s.v_W = to_eigen(body_->getLinearVelocity());
-  s.w_B = s.q_WB.conjugate() * to_eigen(body_->getAngularVelocity());
+  s.p_W = to_eigen(x.T.getOrigin());
+  s.q_WB = to_eigen(x.T.getRotation());
+  if (s.q_WB.dot(x.q_ref) < 0.0) s.q_WB.coeffs() = -s.q_WB.coeffs();
+  s.v_W = to_eigen(x.v_W);
+  s.w_B = s.q_WB.conjugate() * to_eigen(x.w_W);
   return s;
 }
 

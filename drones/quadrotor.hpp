@@ -57,9 +57,18 @@ class Quadrotor {
   btRigidBody& body() { return *body_; }
   const btRigidBody& body() const { return *body_; }
 
+  /// What state() reads, copied out: the conversion (a matrix to a quaternion, a rotation) can
+  /// then run later or on another thread (telemetry) and gives the same numbers.
+  struct StateSample {
+    btTransform T;
+    btVector3 v_W, w_W;
+    Eigen::Quaterniond q_ref;
+  };
+  StateSample sample() const { return {body_->getWorldTransform(), body_->getLinearVelocity(), body_->getAngularVelocity(), q_ref_}; }
+  static ctrl::State state_of(const StateSample& x);
   /// True state from the body's own transform (no motion-state interpolation). The quaternion
   /// is kept on the hemisphere of the last settled one (no sign jumps from row to row).
-  ctrl::State state() const;
+  ctrl::State state() const { return state_of(sample()); }
   /// Once per physics tick, between Bullet's steps: the current attitude becomes the reference
   /// hemisphere for state(). (Not in state() itself, which drawing may call at any time.)
   void settle_attitude_sign();

@@ -166,7 +166,7 @@ void Session::log() {
   log_active_.resize(w.size());
   for (std::size_t i = 0; i < w.size(); ++i) {
     const DroneRuntime& d = w.drone(i);
-    log_positions_[i] = d.quad->state().p_W;
+    log_positions_[i] = to_eigen(d.quad->body().getWorldTransform().getOrigin());  // state().p_W, without converting the attitude
     log_active_[i] = !d.crashed;
     metrics_[i].add(t, log_positions_[i], d.setpoint.p_W, d.position_at_change);
   }

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,11 @@
 
 namespace dronesim {
 
+/// Rows are taken from the world on the caller's thread (plain copies of what they show) and
+/// converted, formatted and written by a thread of the writer's own, in order: the file's bytes
+/// are the same as if it were all done in write(), and the simulation does not wait for the
+/// formatting (about 2 us a row) where a second core is free. An I/O error on that thread is
+/// thrown by the next write(), restart() or commit().
 class TelemetryWriter {
  public:
   /// Opens path + ".tmp"; commit() renames it to path. Throws std::runtime_error on I/O failure.
@@ -32,14 +38,8 @@ class TelemetryWriter {
   static const char* header();
 
  private:
-  void flush();
-  void put(double v);
-  void put(const char* s);
-
-  std::string path_;
-  std::string tmp_;
-  std::FILE* file_ = nullptr;
-  std::string buffer_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// Appends v in its shortest round-trip form (std::to_chars): every number the output files hold,
