@@ -110,7 +110,10 @@ void World::build() {
   next_obstacle_id_ = 2 + static_cast<int>(scene.obstacles.size() + scene.drones.size());
   for (std::size_t k = 0; k < obstacles_.size(); ++k) add_obstacle_body(k);
 
-  drones_.reserve(scene.drones.size());
+  // The bodies first, one after the other (with their broadphase entries), and the controllers
+  // after: Bullet's passes over the bodies then stride through memory as they do over bodies
+  // made alone, instead of over every drone's controller as well.
+  std::vector<std::unique_ptr<Quadrotor>> quads(scene.drones.size());
   for (std::size_t i = 0; i < scene.drones.size(); ++i) {
     const DroneDesc& d = scene.drones[i];
     const Airframe*& frame = airframe_of_[d.model.get()];
@@ -118,13 +121,19 @@ void World::build() {
       airframes_.push_back(std::make_unique<Airframe>(*d.model));
       frame = airframes_.back().get();
     }
-    DroneRuntime r;
-    r.desc = &d;
     InitialState init = d.init;
     if (init.rotor_speed < 0.0) init.rotor_speed = d.model->hover_speed(scene.world.gravity);
-    r.quad = std::make_unique<Quadrotor>(*d.model, *frame, init, dt_);
-    r.quad->body().setUserIndex(static_cast<int>(i));
-    r.quad->set_ground_effect(scene.world.ground && d.ground_effect);
+    quads[i] = std::make_unique<Quadrotor>(*d.model, *frame, init, dt_);
+    quads[i]->body().setUserIndex(static_cast<int>(i));
+    quads[i]->set_ground_effect(scene.world.ground && d.ground_effect);
+    dynamics_->addRigidBody(&quads[i]->body());
+  }
+  drones_.reserve(scene.drones.size());
+  for (std::size_t i = 0; i < scene.drones.size(); ++i) {
+    const DroneDesc& d = scene.drones[i];
+    DroneRuntime r;
+    r.desc = &d;
+    r.quad = std::move(quads[i]);
     r.controller = ctrl::make_controller(d.controller, d.model->vehicle(scene.world.gravity), d.lqr_design);
     r.external = dynamic_cast<ctrl::ExternalController*>(r.controller.get());
     r.control_every = std::lround(scene.world.physics_hz / d.controller.rate_hz);
@@ -135,7 +144,6 @@ void World::build() {
     r.position_at_change = d.init.p_W;
     r.air_W = wind_;
     if (wind_desc_.dryden.enabled) start_dryden(r, i);
-    dynamics_->addRigidBody(&r.quad->body());
     drones_.push_back(std::move(r));
   }
 }
@@ -421,6 +429,25 @@ void World::mark_crashed(DroneRuntime& d, const std::string& why) {
   d.quad->set_rotor_commands(Eigen::Vector4d::Zero());
 }
 
+void World::prefetch(const DroneRuntime& d) {
+  // A drone's state lies in four heap objects (its runtime, its Quadrotor, the rigid body, the
+  // controller), about 3 kB; beyond the caches (thousands of drones) the pass waits on each in
+  // turn unless they are asked for a few drones ahead.
+  const auto lines = [](const void* p, std::size_t from, std::size_t to) {
+    for (std::size_t off = from; off < to; off += 64) __builtin_prefetch(static_cast<const char*>(p) + off);
+  };
+  lines(&d, 0, 256);
+  lines(&d, 384, 512);
+  const Quadrotor* q = d.quad.get();
+  lines(q, 0, sizeof(Quadrotor));
+  const btRigidBody* b = &q->body();
+  lines(b, 0, 192);
+  lines(&b->getInvInertiaTensorWorld(), 0, 64);
+  lines(&b->getLinearVelocity(), 0, 64);
+  lines(&b->getTotalForce(), 0, 64);
+  lines(d.controller.get(), 0, 256);
+}
+
 bool World::advance(std::size_t i) {
   DroneRuntime& d = drones_[i];
   Quadrotor& q = *d.quad;
@@ -432,9 +459,14 @@ bool World::advance(std::size_t i) {
     return false;
   }
   // The attitude Bullet reached last step becomes the sign reference, in this per-drone pass
-  // rather than one of its own (a quaternion a tick older picks the same sign).
-  q.settle_attitude_sign();
-  if (!d.crashed && tick_ % d.control_every == d.control_phase) {
+  // rather than one of its own: on the ticks the controller reads it, every tick for a crashed
+  // drone (it may tumble), and at least every kSettleEvery ticks otherwise. Any reference less
+  // than a half turn from the body picks the same sign, so state() and the telemetry read the
+  // same numbers as with a reference settled every tick; the matrix-to-quaternion conversion
+  // is spared on the other ticks.
+  const bool control_due = !d.crashed && tick_ % d.control_every == d.control_phase;
+  if (control_due || d.crashed || tick_ % kSettleEvery == 0) q.settle_attitude_sign();
+  if (control_due) {
     if (d.trajectory) follow_trajectory(d);
     const bool rotors_given = d.external && d.external->given() && d.external->config().input == ctrl::ExternalInput::rotors;
     // Rotor speeds from outside: the external controller's (logged) wrench reads no state, so
@@ -482,6 +514,7 @@ void World::step() {
   diverged_.assign(drones_.size(), 0);
   const auto chunk = [this](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
+      if (i + kPrefetchAhead < end) prefetch(drones_[i + kPrefetchAhead]);
       if (drones_[i].in_world) diverged_[i] = advance(i) ? 0 : 1;
     }
   };

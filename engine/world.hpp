@@ -172,6 +172,10 @@ class World {
   void mark_crashed(DroneRuntime& d, const std::string& why);
   /// Steps 2-3 for one drone; returns false when its state diverged (to be removed).
   bool advance(std::size_t i);
+  /// Ticks between the attitude's sign references at most (a half turn in 8 ms is 390 rad/s at 1 kHz).
+  static constexpr long kSettleEvery = 8;
+  static constexpr std::size_t kPrefetchAhead = 4;  ///< drones ahead whose state advance() asks the caches for
+  static void prefetch(const DroneRuntime& d);
 
   const Scene* scene_;
   std::uint64_t seed_;

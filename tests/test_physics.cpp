@@ -356,6 +356,31 @@ drones:
   EXPECT_LT(largest, 0.01);
 }
 
+TEST(Telemetry, TheAttitudeReadBetweenSlowControlStepsIsTheOneASignSettledEveryTickGives) {
+  // GIVEN a drone spinning at 150 rad/s (a half turn in 21 ms) whose controller runs at 10 Hz, so
+  // that the world settles the quaternion's sign only every few ticks between control steps
+  test::TempDir dir("spin");
+  const Scene s = load_scene(dir.write("s.yaml", R"(
+name: spin
+duration: 1
+world: {gravity: 0, ground: false}
+drones:
+  - {name: d, model: seed_quad, position: [0, 0, 40], angular_velocity: [20.0, 5.0, 150.0], rotor_speed: 0,
+     controller: {type: open_loop, rate_hz: 10, position_rate_hz: 10}}
+)"));
+  World w(s, 0);
+  // WHEN the world steps, and the body's attitude is followed here with its sign settled every tick
+  Eigen::Quaterniond ref = w.drone(0).quad->state().q_WB;
+  for (int k = 0; k < 1000; ++k) {
+    w.step();
+    Eigen::Quaterniond q = to_eigen(w.drone(0).quad->body().getWorldTransform().getRotation());
+    if (q.dot(ref) < 0.0) q.coeffs() = -q.coeffs();
+    ref = q;
+    // THEN state() reads exactly that quaternion on every tick
+    ASSERT_EQ(w.drone(0).quad->state().q_WB.coeffs(), q.coeffs()) << "tick " << k + 1;
+  }
+}
+
 TEST(Faults, ALostPropellerLeavesThreeRotorsOfThrustAndAStuckMotorIgnoresItsCommand) {
   // GIVEN a level drone, no drag, rotors at w with rotor 2 (index 1) lost
   auto m = seed_model();
