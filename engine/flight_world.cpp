@@ -3,7 +3,18 @@
 namespace dronesim {
 
 void FlightDynamicsWorld::predictUnconstraintMotion(btScalar dt) {
-  for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+  const int n = m_nonStaticRigidBodies.size();
+  for (int i = 0; i < n; ++i) {
+    if (i + 4 < n) {
+      // The pass reads a body's transform and velocity: asked for four bodies ahead (thousands of
+      // bodies do not fit the caches).
+      const btRigidBody* ahead = m_nonStaticRigidBodies[i + 4];
+      __builtin_prefetch(&ahead->getWorldTransform());
+      __builtin_prefetch(reinterpret_cast<const char*>(&ahead->getWorldTransform()) + 64);
+      __builtin_prefetch(&ahead->getInterpolationWorldTransform());
+      __builtin_prefetch(reinterpret_cast<const char*>(&ahead->getInterpolationWorldTransform()) + 64);
+      __builtin_prefetch(&ahead->getLinearVelocity());
+    }
     btRigidBody* body = m_nonStaticRigidBodies[i];
     if (body->isStaticOrKinematicObject()) continue;
     // applyDamping scales the velocities by (1 - d)^dt: exactly 1 when both dampings are 0.
