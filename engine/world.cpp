@@ -326,16 +326,23 @@ void World::retarget(DroneRuntime& d, const Eigen::Vector3d& p_W, std::optional<
   d.position_at_change = d.quad->state().p_W;
 }
 
-void World::append_waypoint(std::size_t i, const Eigen::Vector3d& p_W) { drones_[i].waypoints.push_back(p_W); }
+void World::append_waypoint(std::size_t i, const Eigen::Vector3d& p_W) {
+  drones_[i].waypoints.push_back(p_W);
+  waypoints_queued_ = true;
+}
 
 void World::advance_waypoints() {
+  if (!waypoints_queued_) return;  // no pass over every drone (a cache miss each in a large swarm)
+  bool queued = false;
   for (DroneRuntime& d : drones_) {
-    if (d.waypoints.empty() || d.crashed) continue;
-    if ((d.quad->state().p_W - d.setpoint.p_W).norm() > kWaypointRadius) continue;
+    if (d.waypoints.empty()) continue;
+    queued = true;
+    if (d.crashed || (d.quad->state().p_W - d.setpoint.p_W).norm() > kWaypointRadius) continue;
     const Eigen::Vector3d next = d.waypoints.front();
     d.waypoints.pop_front();
     retarget(d, next, std::nullopt);
   }
+  waypoints_queued_ = queued;
 }
 
 std::string World::set_controller(std::size_t i, const ctrl::ControllerConfig& config) {

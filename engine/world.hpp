@@ -214,6 +214,7 @@ class World {
   std::vector<Eigen::Vector3d> w_before_;  ///< angular velocities before the step, for the IMU
   std::vector<Eigen::Vector3d> v_before_;  ///< velocities before the step, for impact speeds
   std::vector<char> diverged_;             ///< per drone, set by advance()
+  bool waypoints_queued_ = false;          ///< some drone may have waypoints queued (advance_waypoints() looks)
   std::unique_ptr<ParallelFor> pool_;      ///< worker threads, for large swarms only
   std::unique_ptr<Downwash> downwash_;     ///< wakes between drones (world option)
   std::vector<WakeSource> wakes_;          ///< per drone, rebuilt each step
