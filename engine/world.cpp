@@ -519,9 +519,10 @@ void World::step() {
   v_before_.resize(drones_.size());
   w_before_.resize(drones_.size());
   diverged_.assign(drones_.size(), 0);
-  const auto chunk = [this](std::size_t begin, std::size_t end) {
+  const bool ask_ahead = drones_.size() >= kPrefetchFrom;
+  const auto chunk = [this, ask_ahead](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      if (i + kPrefetchAhead < end) prefetch(drones_[i + kPrefetchAhead]);
+      if (ask_ahead && i + kPrefetchAhead < end) prefetch(drones_[i + kPrefetchAhead]);
       if (drones_[i].in_world) diverged_[i] = advance(i) ? 0 : 1;
     }
   };

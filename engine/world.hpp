@@ -175,6 +175,7 @@ class World {
   /// Ticks between the attitude's sign references at most (a half turn in 8 ms is 390 rad/s at 1 kHz).
   static constexpr long kSettleEvery = 8;
   static constexpr std::size_t kPrefetchAhead = 4;  ///< drones ahead whose state advance() asks the caches for
+  static constexpr std::size_t kPrefetchFrom = 2048;  ///< from this many drones (fewer fit the caches: no gain, 2 % cost at 1000)
   static void prefetch(const DroneRuntime& d);
 
   const Scene* scene_;
