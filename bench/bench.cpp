@@ -395,20 +395,21 @@ int main(int argc, char** argv) {
   const auto& R = reporter.rows;
   const auto at = [&](const std::string& k) { return R.count(k) ? R.at(k) : TableReporter::Row{}; };
   std::printf(
-      "\n| drones | raw Bullet µs/drone-step | full µs/drone-step | full / raw (paired) | full RTF | with telemetry µs/drone-step | gym "
-      "rates (240/48 Hz) RTF |\n");
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
+      "\n| drones | raw Bullet µs/drone-step | full µs/drone-step | full / raw (paired) | with telemetry: full / raw (paired) | full RTF | "
+      "with telemetry µs/drone-step | gym rates (240/48 Hz) RTF |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (int n_drones : {1, 10, 100, 1000, 10000}) {
     const std::string a = "/" + std::to_string(n_drones) + "/real_time";
-    const auto pair = at("BM_FullOverRaw" + a), full = at("BM_Full" + a), tel = at("BM_FullTelemetry" + a), gym = at("BM_FullGymRates" + a);
+    const auto pair = at("BM_FullOverRaw" + a), pair_tel = at("BM_FullOverRawTelemetry" + a), full = at("BM_Full" + a),
+               tel = at("BM_FullTelemetry" + a), gym = at("BM_FullGymRates" + a);
     const auto cell = [](double v, const char* fmt) {
       char buf[32];
       if (v <= 0) return std::string("—");
       std::snprintf(buf, sizeof buf, fmt, v);
       return std::string(buf);
     };
-    std::printf("| %d | %s | %s | %s | %s | %s | %s |\n", n_drones, cell(pair.raw_us, "%.3f").c_str(), cell(pair.full_us, "%.3f").c_str(),
-                cell(pair.ratio, "%.2f").c_str(), cell(full.rtf, "%.1f").c_str(), cell(tel.us, "%.3f").c_str(),
+    std::printf("| %d | %s | %s | %s | %s | %s | %s | %s |\n", n_drones, cell(pair.raw_us, "%.3f").c_str(), cell(pair.full_us, "%.3f").c_str(),
+                cell(pair.ratio, "%.2f").c_str(), cell(pair_tel.ratio, "%.2f").c_str(), cell(full.rtf, "%.1f").c_str(), cell(tel.us, "%.3f").c_str(),
                 cell(gym.rtf, "%.0f").c_str());
   }
   for (int n_drones : {100, 1000}) {
