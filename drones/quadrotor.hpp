@@ -69,6 +69,8 @@ class Quadrotor {
   /// True state from the body's own transform (no motion-state interpolation). The quaternion
   /// is kept on the hemisphere of the last settled one (no sign jumps from row to row).
   ctrl::State state() const { return state_of(sample()); }
+  /// state().p_W, without converting the attitude.
+  Eigen::Vector3d position() const { return to_eigen(body_->getWorldTransform().getOrigin()); }
   /// Between Bullet's steps, on the ticks the controller reads the state and often enough that
   /// the body never turns half a turn from it: the current attitude becomes the reference
   /// hemisphere for state(). (Not in state() itself, which drawing may call at any time.)

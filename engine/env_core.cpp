@@ -142,7 +142,7 @@ const QuadrotorModel& EnvBatch::plant(std::size_t m, std::size_t i) const { retu
 void EnvBatch::set_goal(std::size_t m, std::size_t i, const Eigen::Vector3d& goal) {
   Env& e = *worlds_[m];
   e.goals[i] = goal;
-  e.prev_distance[i] = (e.world->drone(i).quad->state().p_W - goal).norm();
+  e.prev_distance[i] = (e.world->drone(i).quad->position() - goal).norm();
   write_observation(m, obs.data() + m * drones_ * static_cast<std::size_t>(obs_size_));
 }
 
@@ -198,7 +198,7 @@ void EnvBatch::reset_world(std::size_t m) {
     w.set_wind(wind);
   }
   for (std::size_t i = 0; i < drones_; ++i) {
-    e.prev_distance[i] = (w.drone(i).quad->state().p_W - e.goals[i]).norm();
+    e.prev_distance[i] = (w.drone(i).quad->position() - e.goals[i]).norm();
     e.prev_collisions[i] = 0;
     e.prev_hits[i] = 0;
     e.returns[i] = 0.0;
@@ -314,7 +314,7 @@ void EnvBatch::apply_actions(std::size_t m, const float* a) {
         break;
       case EnvTask::Action::velocity: {
         ctrl::Setpoint sp;
-        sp.p_W = w.drone(i).quad->state().p_W;
+        sp.p_W = w.drone(i).quad->position();
         sp.v_W = task_.max_speed * Eigen::Vector3d(clip(ai[0]), clip(ai[1]), clip(ai[2]));
         sp.yaw = d.yaw;
         w.set_setpoint(i, sp);
@@ -423,7 +423,7 @@ void EnvBatch::write_observation(std::size_t m, float* out) {
       near.clear();
       for (std::size_t j = 0; j < drones_; ++j) {
         if (j == i || !e.active[j]) continue;
-        near.emplace_back((w.drone(j).quad->state().p_W - x.p_W).squaredNorm(), j);
+        near.emplace_back((w.drone(j).quad->position() - x.p_W).squaredNorm(), j);
       }
       const std::size_t K = std::min(near.size(), static_cast<std::size_t>(task_.neighbours));
       std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(K), near.end());

@@ -95,7 +95,7 @@ void PlotRecorder::add(const World& w, double closest) {
         ++crashed;
         continue;
       }
-      const double e = (d.quad->state().p_W - d.setpoint.p_W).norm();
+      const double e = (d.quad->position() - d.setpoint.p_W).norm();
       errors.push_back(e);
       if (!(e <= worst)) worst = e;  // NaN-safe: the first one sets it
       const Eigen::Vector4d rs = d.quad->rotor_speeds();

@@ -21,7 +21,7 @@ DroneSummary summarise(const DroneRuntime& d, const ctrl::MetricsAccumulator& m)
   s.name = d.desc->name;
   s.model = d.desc->model->name;
   s.controller = ctrl::to_string(d.controller->config().type);
-  s.final_position = m.samples() == 0 ? d.quad->state().p_W : m.last_position();
+  s.final_position = m.samples() == 0 ? d.quad->position() : m.last_position();
   s.tracking = m.tracking();
   s.step_time_s = d.target_changed_at;
   s.step = m.step();
@@ -166,7 +166,7 @@ void Session::log() {
   log_active_.resize(w.size());
   for (std::size_t i = 0; i < w.size(); ++i) {
     const DroneRuntime& d = w.drone(i);
-    log_positions_[i] = to_eigen(d.quad->body().getWorldTransform().getOrigin());  // state().p_W, without converting the attitude
+    log_positions_[i] = d.quad->position();
     log_active_[i] = !d.crashed;
     metrics_[i].add(t, log_positions_[i], d.setpoint.p_W, d.position_at_change);
   }

@@ -155,15 +155,11 @@ struct TelemetryWriter::Impl {
 
   /// Waits until the thread has written everything handed to it, up to the file's stdio buffer.
   void drain() {
-    submit_flush();
+    if (!current.rows.empty()) submit();
+    submit();  // an empty batch: the thread's buffer goes to the file
     std::unique_lock<std::mutex> lock(mu);
     cv.wait(lock, [this] { return error || (queue.empty() && !writing); });
     rethrow();
-  }
-
-  void submit_flush() {
-    if (!current.rows.empty()) submit();
-    submit();  // the empty batch: the thread's buffer goes to the file
   }
 
   void rethrow() {

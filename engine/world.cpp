@@ -285,7 +285,7 @@ void World::set_setpoint(std::size_t i, const ctrl::Setpoint& setpoint) {
   d.setpoint = setpoint;
   if (moved) {
     d.target_changed_at = time();
-    d.position_at_change = d.quad->state().p_W;
+    d.position_at_change = d.quad->position();
   }
 }
 
@@ -295,7 +295,7 @@ void World::set_trajectory(std::size_t i, const TrajectoryDesc& trajectory) {
   d.trajectory = trajectory;
   if (trajectory.yaw) d.setpoint.yaw = *trajectory.yaw;
   d.target_changed_at = time();
-  d.position_at_change = d.quad->state().p_W;
+  d.position_at_change = d.quad->position();
 }
 
 void World::follow_trajectory(DroneRuntime& d) const {
@@ -323,7 +323,7 @@ void World::retarget(DroneRuntime& d, const Eigen::Vector3d& p_W, std::optional<
   d.setpoint.p_W = p_W;
   if (yaw) d.setpoint.yaw = *yaw;
   d.target_changed_at = time();
-  d.position_at_change = d.quad->state().p_W;
+  d.position_at_change = d.quad->position();
 }
 
 void World::append_waypoint(std::size_t i, const Eigen::Vector3d& p_W) {
@@ -337,7 +337,7 @@ void World::advance_waypoints() {
   for (DroneRuntime& d : drones_) {
     if (d.waypoints.empty()) continue;
     queued = true;
-    if (d.crashed || (d.quad->state().p_W - d.setpoint.p_W).norm() > kWaypointRadius) continue;
+    if (d.crashed || (d.quad->position() - d.setpoint.p_W).norm() > kWaypointRadius) continue;
     const Eigen::Vector3d next = d.waypoints.front();
     d.waypoints.pop_front();
     retarget(d, next, std::nullopt);

@@ -31,7 +31,7 @@ ZnTrial trial(const Scene& base, int axis, double kp) {
   for (long k = 0; k < ticks; ++k) {
     w.step();
     if (w.drone(0).crashed) break;
-    const double e = w.drone(0).quad->state().p_W[axis] - d.target[axis];
+    const double e = w.drone(0).quad->position()[axis] - d.target[axis];
     if (k >= 2 && e_prev > e_prev2 && e_prev >= e && e_prev > 0.0) {
       peak_t.push_back(w.time() - w.dt());
       peak_v.push_back(e_prev);

@@ -83,7 +83,7 @@ Camera Interaction::camera(const Snapshot& snapshot) const {
     const std::vector<std::size_t> sel = selection();
     if (!sel.empty()) {
       target.setZero();
-      for (std::size_t i : sel) target += w.drone(i).quad->state().p_W;
+      for (std::size_t i : sel) target += w.drone(i).quad->position();
       target /= static_cast<double>(sel.size());
     }
   }
@@ -140,7 +140,7 @@ void Interaction::centre_on_selection() {
   if (sel.empty()) return;
   user_camera();
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::size_t i : sel) c += session_->world().drone(i).quad->state().p_W;
+  for (std::size_t i : sel) c += session_->world().drone(i).quad->position();
   look_at_ = c / static_cast<double>(sel.size());
   follow_ = false;
   clamp_look_at();
@@ -297,7 +297,7 @@ std::optional<std::size_t> Interaction::pick(const Camera& camera, const Eigen::
   std::optional<std::size_t> hit;
   double nearest = 1e300;
   for (std::size_t i = 0; i < w.size(); ++i) {
-    const Eigen::Vector3d d = w.drone(i).quad->state().p_W - ray.origin;
+    const Eigen::Vector3d d = w.drone(i).quad->position() - ray.origin;
     const double along = d.dot(ray.dir);
     const double reach = std::max(0.12, 1.2 * w.drone(i).quad->model().arm_length());
     if (along > 0.0 && (d - along * ray.dir).norm() < reach && along < nearest) {

@@ -549,7 +549,7 @@ void Panel::metrics_section(std::size_t f, LoopState& loop) {
   show("settling (2%)", m.settling_time_s, "s");
   // Until the step has settled there is no steady error yet: the error now is shown instead.
   if (std::isfinite(m.settling_time_s)) show("steady error", m.steady_state_error, "m");
-  else show("error now", (d.quad->state().p_W - d.setpoint.p_W).norm(), "m");
+  else show("error now", (d.quad->position() - d.setpoint.p_W).norm(), "m");
   if (loop.fps > 0.0) {
     if (s.paused()) {
       // Paused, a single step (.) must show: the time to the tick.

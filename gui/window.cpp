@@ -228,7 +228,7 @@ void pull(Interaction& input, std::size_t i, const Camera& camera, const Eigen::
   constexpr double kPullPerS2 = 20.0, kMaxPullWeights = 2.0, kPullSeconds = 0.25;
   const World& w = input.session().world();
   const DroneRuntime& d = w.drone(i);
-  const Eigen::Vector3d p = d.quad->state().p_W;
+  const Eigen::Vector3d p = d.quad->position();
   const Ray ray = camera.ray(cursor.x(), cursor.y());
   const Eigen::Vector3d f = (camera.target() - camera.eye()).normalized();
   const double along = ray.dir.dot(f);
