@@ -38,24 +38,32 @@ double now() { return std::chrono::duration<double>(std::chrono::steady_clock::n
 /// DRONESIM_FRAME_PHASES=1: the median time of each part of a frame, printed at exit. Each part
 /// ends with glFinish (llvmpipe rasterises when the work is flushed, so without it the cost of
 /// the 3D view would show in the swap); that stalls the pipeline, so the frame rate printed
-/// beside it is lower than without. Off, it costs nothing.
+/// beside it is lower than without. DRONESIM_FRAME_PHASES=async leaves glFinish out: the parts
+/// are then the main thread's own time, waits included (how the view's wait for the shadow map
+/// was found). Off, it costs nothing.
 class FramePhases {
  public:
-  enum Phase { kSimulation, kView, kPanelBuild, kPanelDraw, kSwap, kCount };
+  enum Phase { kSimulation, kScene, kShadowMap, kPanelBuild, kSwap, kView, kPanelDraw, kCount };
   FramePhases() : on_(std::getenv("DRONESIM_FRAME_PHASES") != nullptr) {}
   void start(double t) { last_ = t; }
   template <class Clock>
   void mark(Phase p, Clock clock) {
     if (!on_) return;
-    glFinish();
+    static const bool finish = std::string(std::getenv("DRONESIM_FRAME_PHASES")) != "async";
+    if (finish) glFinish();
     const double t = clock();
     times_[p].push_back(t - last_);
     last_ = t;
   }
   void print(int vertices, int indices) {
     if (!on_ || times_[kView].empty()) return;
-    static const char* names[kCount] = {"simulation (and onboard cameras)", "3D view (snapshot, render list, passes)",
-                                        "panel built (ImGui, CPU)", "panel drawn (GL)", "swap"};
+    static const char* names[kCount] = {"simulation (and onboard cameras)",
+                                        "snapshot and render list (CPU)",
+                                        "shadow map",
+                                        "panel built (ImGui, CPU)",
+                                        "swap",
+                                        "3D view (its other passes)",
+                                        "panel drawn (GL)"};
     for (int p = 0; p < kCount; ++p) {
       std::sort(times_[p].begin(), times_[p].end());
       std::printf("frame phase: %-40s median %.2f ms\n", names[p], 1e3 * times_[p][times_[p].size() / 2]);
@@ -416,13 +424,22 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     // At render scale 1 the view is drawn straight into the window; scaled, into the renderer's
     // own framebuffer and copied up.
     const bool direct = renderer.options().width == view_width(fb_w) && renderer.options().height == fb_h;
-    if (!direct) renderer.draw(list);
     ViewMarks marks{&list, camera, std::nullopt, std::nullopt};
     if (callbacks.dragged) marks.drag_from = camera.project(snap.drones[*callbacks.dragged].p_W);
     if (marks.drag_from) {
       marks.drag_to = Eigen::Vector2d(x, y) * callbacks.scale;
       pull(input, *callbacks.dragged, camera, *marks.drag_to);
     }
+    phases.mark(FramePhases::kScene, now);
+
+    // The order of a frame follows software GL (llvmpipe), which shades on its own threads what
+    // is flushed to it: the shadow map is drawn and flushed first, and shaded while the panel is
+    // built on the CPU; the frame before is shown (the swap waits for its pixels); the view,
+    // which samples the map, is flushed on its own and shaded while the panel's triangles are
+    // binned; the panel is flushed in turn and shaded while the next frame is simulated.
+    renderer.draw_shadow_map(list);
+    phases.mark(FramePhases::kShadowMap, now);
+
     // The panel, built on the CPU (ImGui::Render makes its draw lists; GL draws them below).
     ImGui_ImplOpenGL3_NewFrame();
     if (frames == 0) nearest_font_sampling(io);
@@ -435,9 +452,8 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     if (inset && !input.selection().empty()) inset->draw(input.selection().front());
     ImGui::Render();
     phases.mark(FramePhases::kPanelBuild, now);
-    // The frame before is shown only now, after this frame's CPU work: on software GL its pixels
-    // were being rasterised meanwhile (the swap waits for them), where showing it at its end made
-    // the rasteriser's threads wait for this CPU work and the CPU for them, in turn.
+
+    if (!direct) renderer.draw(list, true);
     if (frames > 0) glfwSwapBuffers(window);
     phases.mark(FramePhases::kSwap, now);
 
@@ -445,20 +461,21 @@ int run_window(const Scene& scene, const GuiOptions& options) {
     static const char* skip = std::getenv("DRONESIM_SKIP_PASSES") ? std::getenv("DRONESIM_SKIP_PASSES") : "";
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glViewport(0, 0, fb_w, fb_h);
-    // The panel's strip only: the view covers the rest.
+    if (direct) renderer.draw_to_window(list, view_width(fb_w), fb_h, true);
+    else renderer.blit_to_window(view_width(fb_w), fb_h);
+    // The panel's strip only, after the view (ahead of it the view's wait for the shadow map
+    // would have waited for this clear too).
+    glViewport(0, 0, fb_w, fb_h);
     glEnable(GL_SCISSOR_TEST);
     glScissor(view_width(fb_w), 0, std::max(0, fb_w - view_width(fb_w)), fb_h);
     const std::array<float, 3> backdrop = panel_backdrop();
     glClearColor(backdrop[0], backdrop[1], backdrop[2], 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     glDisable(GL_SCISSOR_TEST);
-    if (direct) renderer.draw_to_window(list, view_width(fb_w), fb_h);
-    else renderer.blit_to_window(view_width(fb_w), fb_h);
-    glViewport(0, 0, fb_w, fb_h);
-
+    glFlush();
     phases.mark(FramePhases::kView, now);
+
     if (!std::strchr(skip, 'i')) ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    // Queued now, rasterised while the next frame is simulated and its panel built on the CPU.
     glFlush();
 
     ++frames;

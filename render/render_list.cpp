@@ -48,7 +48,6 @@ LineBatch arrow(const Vec3& a, const Vec3& b, float head, const Vec3& colour) {
   return out;
 }
 
-
 }  // namespace
 
 Eigen::Vector3f id_colour(int id) {
@@ -65,20 +64,28 @@ double drone_radius(const DroneSnapshot& d) { return 1.5 * d.arm_length + d.prop
 /// ground square (so no sky shows there), for a camera without roll above the ground; else 0.
 /// Without roll a ray's height component depends on its row only, and rising rows meet the plane
 /// farther away; a row is covered when its highest ray, at either side edge (the horizontal
-/// length is convex across the row), meets z = 0 inside the square.
+/// length is convex across the row), meets z = 0 inside the square and short of the far plane.
+/// The renderer does not clear the depth under it, so the bound must hold: none where the near
+/// plane cuts the ground off the bottom of the view.
 float sky_from(const Camera& camera) {
   const Eigen::Matrix4d V = camera.view();
-  const Eigen::Vector3d right = V.block<1, 3>(0, 0).transpose(), up = V.block<1, 3>(1, 0).transpose(), back = V.block<1, 3>(2, 0).transpose();
+  const Eigen::Vector3d right = V.block<1, 3>(0, 0).transpose(), up = V.block<1, 3>(1, 0).transpose(),
+                        back = V.block<1, 3>(2, 0).transpose();
   const Eigen::Vector3d eye = camera.eye();
   if (std::abs(right.z()) > 1e-9 || up.z() <= 0.0 || eye.z() <= 0.0) return 0.0f;
   const double ty = std::tan(camera.fov_deg() * M_PI / 360.0), tx = ty * camera.width() / camera.height();
   const double reach = kGroundHalf - std::max(std::abs(eye.x()), std::abs(eye.y())) - 1.0;  // a metre's margin
   const int rows = std::max(1, camera.height());
+  // A ray -back + right x + up y meets z = 0 at view depth t = eye_z / -ray_z (its component along
+  // the view axis is 1). The lowest rays meet it nearest.
+  const double lowest_z = (-back + up * -ty).z();
+  if (lowest_z >= 0.0 || eye.z() / -lowest_z <= 1.01 * camera.near()) return 0.0f;
   const auto covered = [&](double y) {  // y in [-1, 1] (NDC), the top of a row
     for (double x : {-tx, tx}) {
       const Eigen::Vector3d ray = -back + right * x + up * (y * ty);
       if (ray.z() >= 0.0) return false;
-      if (eye.z() / -ray.z() * ray.head<2>().norm() > reach) return false;
+      const double t = eye.z() / -ray.z();
+      if (t * ray.head<2>().norm() > reach || t >= 0.99 * camera.far()) return false;
     }
     return true;
   };
@@ -293,14 +300,26 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
   }
 
   if (out.shadows) {
-    // The shadow map's region the passes read (RenderList::shadow_region): the light's view is
-    // orthographic, so a sphere of radius r is a disc of r / light_radius in its coordinates.
+    // The parts of the shadow map the passes read (RenderList::shadow_parts), and their bounding
+    // region. The light's view is orthographic, so a sphere of radius r is a disc of
+    // r / light_radius in its coordinates. The 3x3 PCF kernel of bilinear taps reads two texels
+    // past its centre; one more for rounding.
+    const float margin = 3.0f * 2.0f / static_cast<float>(options.shadow_size);
     Eigen::Vector2f lo2 = Eigen::Vector2f::Constant(1e9f), hi2 = Eigen::Vector2f::Constant(-1e9f);
+    out.shadow_parts.reserve(2 * n + 2 * snap.obstacles.size() + groups[kStar].size());
+    const auto part = [&](const Eigen::Vector2f& a, const Eigen::Vector2f& b) {
+      const Eigen::Vector4f r(std::max(-1.0f, a.x() - margin), std::max(-1.0f, a.y() - margin), std::min(1.0f, b.x() + margin),
+                              std::min(1.0f, b.y() + margin));
+      if (r[2] <= r[0] || r[3] <= r[1]) return;  // off the map
+      out.shadow_parts.push_back(r);
+      lo2 = lo2.cwiseMin(r.head<2>());
+      hi2 = hi2.cwiseMax(r.tail<2>());
+    };
+    const auto light_xy = [&](const Vec3& p) { return Eigen::Vector2f((out.light_vp * p.homogeneous()).head<2>()); };
     const auto cover = [&](const Vec3& p, float r) {
-      const Eigen::Vector4f q = out.light_vp * p.homogeneous();
+      const Eigen::Vector2f q = light_xy(p);
       const float rr = r / out.light_radius;
-      lo2 = lo2.cwiseMin((q.head<2>().array() - rr).matrix());
-      hi2 = hi2.cwiseMax((q.head<2>().array() + rr).matrix());
+      part(q.array() - rr, q.array() + rr);
     };
     for (const DroneSnapshot& d : snap.drones) {
       // (A model's own meshes may reach past the arms: twice the sphere.)
@@ -309,18 +328,19 @@ RenderList build_render_list(const Snapshot& snap, const Camera& camera, const C
     }
     for (const ObstacleSnapshot& o : snap.obstacles) cover(o.p_W.cast<float>(), static_cast<float>(o.bounding_radius));
     for (const Eigen::Vector4f& f : out.shadow_footprints) {
-      for (const Vec3& c : {Vec3(f[0], f[1], 0), Vec3(f[2], f[1], 0), Vec3(f[0], f[3], 0), Vec3(f[2], f[3], 0)}) cover(c, 0.0f);
+      Eigen::Vector2f a = Eigen::Vector2f::Constant(1e9f), b = Eigen::Vector2f::Constant(-1e9f);
+      for (const Vec3& c : {Vec3(f[0], f[1], 0), Vec3(f[2], f[1], 0), Vec3(f[0], f[3], 0), Vec3(f[2], f[3], 0)}) {
+        const Eigen::Vector2f q = light_xy(c);
+        a = a.cwiseMin(q);
+        b = b.cwiseMax(q);
+      }
+      part(a, b);
     }
     for (const Instance& star : groups[kStar]) {
       const Mat4 m = Eigen::Map<const Mat4>(star.model);
       cover(m.block<3, 1>(0, 3), m.block<3, 1>(0, 0).norm() + m.block<3, 1>(0, 1).norm() + m.block<3, 1>(0, 2).norm());
     }
-    // The 3x3 PCF kernel of bilinear taps reads two texels past its centre; one more for rounding.
-    const float margin = 3.0f * 2.0f / static_cast<float>(options.shadow_size);
-    if (hi2.x() >= lo2.x()) {
-      out.shadow_region << std::max(-1.0f, lo2.x() - margin), std::max(-1.0f, lo2.y() - margin), std::min(1.0f, hi2.x() + margin),
-          std::min(1.0f, hi2.y() + margin);
-    }
+    if (hi2.x() >= lo2.x()) out.shadow_region << lo2, hi2;
   }
 
   if (look.trails) {

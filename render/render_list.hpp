@@ -67,16 +67,16 @@ struct Label {
 };
 
 struct RenderList {
-  Eigen::Vector3f eye = Eigen::Vector3f::Zero();            ///< the camera's position
-  Eigen::Matrix4f view_proj = Eigen::Matrix4f::Identity();  ///< projection * view
-  Eigen::Vector3f light_dir = Eigen::Vector3f::UnitZ();     ///< the sun's direction (pointing down)
-  Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();   ///< the shadow map's projection * view
-  float light_radius = 1.0f;                                ///< half the shadow map's side, m
-  std::array<std::vector<Instance>, kRenderGroups> groups;  ///< the view's instances per mesh group
+  Eigen::Vector3f eye = Eigen::Vector3f::Zero();                   ///< the camera's position
+  Eigen::Matrix4f view_proj = Eigen::Matrix4f::Identity();         ///< projection * view
+  Eigen::Vector3f light_dir = Eigen::Vector3f::UnitZ();            ///< the sun's direction (pointing down)
+  Eigen::Matrix4f light_vp = Eigen::Matrix4f::Identity();          ///< the shadow map's projection * view
+  float light_radius = 1.0f;                                       ///< half the shadow map's side, m
+  std::array<std::vector<Instance>, kRenderGroups> groups;         ///< the view's instances per mesh group
   std::array<std::vector<Instance>, kRenderGroups> shadow_groups;  ///< the shadow map's (with shadows)
-  std::vector<MeshInstance> meshes;                         ///< obstacles with meshes of their own
-  bool ground = false;                                      ///< draw the ground plane
-  bool sky = true;                                          ///< draw the sky (else the clear colour stays)
+  std::vector<MeshInstance> meshes;                                ///< obstacles with meshes of their own
+  bool ground = false;                                             ///< draw the ground plane
+  bool sky = true;                                                 ///< draw the sky (else the clear colour stays)
   /// The fraction of the view's height, from its bottom, under which the ground covers every
   /// pixel (the sky pass is scissored to the rest); 0 where that is not known (a rolled camera).
   float sky_from = 0.0f;
@@ -85,10 +85,11 @@ struct RenderList {
   /// Squares of the ground (x0, y0, x1, y1, m), one per drone and obstacle, that can be in its
   /// shadow; none without shadows. Outside them the shadow lookup would return 1 exactly.
   std::vector<Eigen::Vector4f> shadow_footprints;
-  /// The part of the shadow map (x0, y0, x1, y1 in its normalised coordinates, [-1, 1]) that
-  /// the passes can read: the casters, the footprints and the stars (which are lit too), plus
-  /// the PCF kernel's reach. The shadow pass clears and draws only this part; the rest of the map
-  /// is never read.
+  /// The parts of the shadow map (x0, y0, x1, y1 in its normalised coordinates, [-1, 1]) that
+  /// the passes can read, one per caster, footprint and star (which are lit too), each with the
+  /// PCF kernel's reach; and their bounding rectangle. The shadow pass clears only the parts and
+  /// draws only within the rectangle; the rest of the map is never read.
+  std::vector<Eigen::Vector4f> shadow_parts;
   Eigen::Vector4f shadow_region{-1.0f, -1.0f, 1.0f, 1.0f};
   std::vector<LineBatch> lines;  ///< trails, waypoint paths, the wind and push arrows
   std::vector<Label> labels;     ///< the wind arrow's, the targets', the pushes'

@@ -94,7 +94,8 @@ MeshGpu upload_mesh(const TriangleMesh& mesh) {
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)), m.indices.data(),
+               GL_STATIC_DRAW);
   return g;
 }
 
@@ -105,7 +106,7 @@ MeshGpu load_mesh(const std::string& path) { return upload_mesh(load_triangle_me
 struct Renderer::Gpu {
   GLuint fbo = 0, color = 0, depth = 0;
   GLuint shadow_fbo = 0, shadow_tex = 0;
-  GLuint mesh_prog = 0, depth_prog = 0, sky_prog = 0, line_prog = 0;
+  GLuint mesh_prog = 0, depth_prog = 0, far_prog = 0, sky_prog = 0, line_prog = 0;
   GLuint empty_vao = 0, line_vao = 0, line_vbo = 0, instance_vbo = 0, ground_vao = 0, ground_vbo = 0;
   MeshGpu body, arm, motor, prop, star, body_lo, motor_lo, prop_lo, box, cylinder, sphere;
   std::map<std::shared_ptr<const TriangleMesh>, MeshGpu> own_meshes;  ///< obstacles' meshes, uploaded once
@@ -142,6 +143,7 @@ Renderer::Renderer(const RenderOptions& options, const std::string& mesh_dir) : 
 
   g.mesh_prog = program(kMeshVS, (std::string(kMeshFSHead) + kShadowGlsl + kMeshFS).c_str());
   g.depth_prog = program(kDepthVS, kDepthFS);
+  g.far_prog = program(kFarVS, kDepthFS);
   g.sky_prog = program(kSkyVS, kSkyFS);
   g.line_prog = program(kLineVS, kLineFS);
   g.mesh_view_proj = glGetUniformLocation(g.mesh_prog, "u_view_proj");
@@ -241,7 +243,7 @@ Renderer::~Renderer() {
   glDeleteVertexArrays(1, &g.empty_vao);
   glDeleteBuffers(1, &g.ground_vbo);
   glDeleteVertexArrays(1, &g.ground_vao);
-  for (GLuint p : {g.mesh_prog, g.depth_prog, g.sky_prog, g.line_prog, g.ground[0].prog, g.ground[1].prog}) glDeleteProgram(p);
+  for (GLuint p : {g.mesh_prog, g.depth_prog, g.far_prog, g.sky_prog, g.line_prog, g.ground[0].prog, g.ground[1].prog}) glDeleteProgram(p);
   glDeleteTextures(1, &g.shadow_tex);
   glDeleteFramebuffers(1, &g.shadow_fbo);
   glDeleteRenderbuffers(1, &g.color);
@@ -292,11 +294,20 @@ RenderList Renderer::render_list(const Snapshot& snapshot, const Camera& camera,
 
 void Renderer::draw(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) { draw(render_list(snapshot, camera, look)); }
 
-void Renderer::draw(const RenderList& list) { draw_passes(list, gpu_->fbo, options_.width, options_.height); }
+void Renderer::draw(const RenderList& list, bool shadow_map_drawn) {
+  draw_passes(list, gpu_->fbo, options_.width, options_.height, shadow_map_drawn ? kViewPass : kAllPasses);
+}
 
-void Renderer::draw_to_window(const RenderList& list, int width, int height) { draw_passes(list, 0, width, height); }
+void Renderer::draw_to_window(const RenderList& list, int width, int height, bool shadow_map_drawn) {
+  draw_passes(list, 0, width, height, shadow_map_drawn ? kViewPass : kAllPasses);
+}
 
-void Renderer::draw_passes(const RenderList& list, unsigned target, int width, int height) {
+void Renderer::draw_shadow_map(const RenderList& list) {
+  draw_passes(list, gpu_->fbo, options_.width, options_.height, kShadowMapPass);
+  glFlush();  // (llvmpipe starts rasterising it now)
+}
+
+void Renderer::draw_passes(const RenderList& list, unsigned target, int width, int height, int passes) {
   Gpu& g = *gpu_;
   const auto& groups = list.groups;
   const Vec3& eye = list.eye;
@@ -308,23 +319,28 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
   const MeshGpu* meshes[kRenderGroups] = {&g.body,    &g.arm,  &g.motor, &g.prop,     &g.body_lo, &g.motor_lo,
                                           &g.prop_lo, &g.star, &g.box,   &g.cylinder, &g.sphere};
   // One buffer for every instance: the view's groups, the shadow map's, then the own meshes'.
+  // Uploaded by the shadow map's pass (a view's pass after one for the same list finds them there).
+  const bool upload = passes & kShadowMapPass;
   std::size_t offsets[2][kRenderGroups];
+  std::size_t own_offset = 0;
   std::vector<Instance> all;
-  all.reserve(10 * n + 32 + list.meshes.size());
+  if (upload) all.reserve(10 * n + 32 + list.meshes.size());
   for (int pass = 0; pass < 2; ++pass) {
     for (int k = 0; k < kRenderGroups; ++k) {
-      offsets[pass][k] = all.size();
+      offsets[pass][k] = own_offset;
       const std::vector<Instance>& group = pass ? list.shadow_groups[k] : groups[k];
-      all.insert(all.end(), group.begin(), group.end());
+      if (upload) all.insert(all.end(), group.begin(), group.end());
+      own_offset += group.size();
     }
   }
-  const std::size_t own_offset = all.size();
-  for (const MeshInstance& m : list.meshes) {
-    all.push_back(m.instance);
-    if (!g.own_meshes.count(m.mesh)) g.own_meshes.emplace(m.mesh, upload_mesh(*m.mesh));
+  if (upload) {
+    for (const MeshInstance& m : list.meshes) {
+      all.push_back(m.instance);
+      if (!g.own_meshes.count(m.mesh)) g.own_meshes.emplace(m.mesh, upload_mesh(*m.mesh));
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(Instance)), all.data(), GL_STREAM_DRAW);
   }
-  glBindBuffer(GL_ARRAY_BUFFER, g.instance_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(Instance)), all.data(), GL_STREAM_DRAW);
   // The drones' parts are closed (or, the arms, closed where they are seen) and wound outward
   // (tested): their back faces are always hidden behind their front faces, in the view and from
   // the light, so they are culled, half the triangles off the rasteriser. The stars (wound inward)
@@ -352,11 +368,13 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
   // Shadow pass: markers cast no shadow.
   // Profiling: DRONESIM_SKIP_PASSES with s (shadow map), g (ground), d (drones), k (sky), l (lines) leaves them out.
   static const char* skip = std::getenv("DRONESIM_SKIP_PASSES") ? std::getenv("DRONESIM_SKIP_PASSES") : "";
-  if (list.shadows && !strchr(skip, 's')) {
+  if ((passes & kShadowMapPass) && list.shadows && !strchr(skip, 's')) {
     glBindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo);
     glViewport(0, 0, options_.shadow_size, options_.shadow_size);
-    // Only the region the passes read is cleared and drawn (software GL clears and walks every
-    // tile it touches; for a few drones most of the map is ground without a shadow).
+    // Only the parts the passes read are cleared, and drawing stays within their bounding region:
+    // software GL walks every texel it is given, and a glClear with a scissor is drawn as a quad
+    // over the whole rectangle on llvmpipe (for a few drones the parts are a small part of it).
+    // The parts are set to the far depth by quads drawn in one go.
     const float size = static_cast<float>(options_.shadow_size);
     const Eigen::Vector4f& r = list.shadow_region;
     const int x0 = std::max(0, static_cast<int>(std::floor((r[0] + 1.0f) * 0.5f * size)));
@@ -365,7 +383,19 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
     const int y1 = std::min(options_.shadow_size, static_cast<int>(std::ceil((r[3] + 1.0f) * 0.5f * size)));
     glEnable(GL_SCISSOR_TEST);
     glScissor(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
-    glClear(GL_DEPTH_BUFFER_BIT);
+    std::vector<float>& quads = vertex_scratch_;
+    quads.clear();
+    for (const Eigen::Vector4f& q : list.shadow_parts) {
+      quads.insert(quads.end(),
+                   {q[0], q[1], 0.0f, q[2], q[1], 0.0f, q[2], q[3], 0.0f, q[0], q[1], 0.0f, q[2], q[3], 0.0f, q[0], q[3], 0.0f});
+    }
+    glUseProgram(g.far_prog);
+    glDepthFunc(GL_ALWAYS);
+    glBindVertexArray(g.line_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(quads.size() * sizeof(float)), quads.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quads.size() / 3));
+    glDepthFunc(GL_LESS);
     glUseProgram(g.depth_prog);
     glUniformMatrix4fv(g.depth_light_vp, 1, GL_FALSE, light_vp.data());
     for (int k = 0; k < kRenderGroups; ++k) draw_group(k, true);
@@ -373,26 +403,48 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
     glDisable(GL_SCISSOR_TEST);
   }
 
+  if (!(passes & kViewPass)) return;
+
   // Main pass.
   glBindFramebuffer(GL_FRAMEBUFFER, target);
   glViewport(0, 0, width, height);
   glClearColor(list.clear_colour.x(), list.clear_colour.y(), list.clear_colour.z(), 1.0f);
-  // Into the window, only the view's part is cleared: the scissor bounds glClear, the viewport does not.
-  if (target == 0) {
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(0, 0, width, height);
+  // Only what the passes do not overwrite is cleared: a clear is a pass over its pixels on software
+  // GL (a scissored one is drawn as a quad on llvmpipe). With a sky, every pixel is written (the sky
+  // fills wherever the depth buffer is still clear), so colour is not cleared; and the rows under
+  // list.sky_from, which the ground covers from edge to edge, are not cleared at all: the ground is
+  // drawn first, over whatever their depth holds (GL_ALWAYS), so the sky's rows alone need their
+  // depth cleared. Into the window the scissor also keeps the clear off the panel's strip.
+  const bool sky = list.sky && !strchr(skip, 'k');
+  const bool ground = list.ground && !strchr(skip, 'g');
+  // Rows from the bottom that the ground covers (a row's margin kept).
+  const int covered = sky && ground ? std::max(0, static_cast<int>(std::floor(list.sky_from * static_cast<float>(height))) - 1) : 0;
+  if (covered < height) {
+    const bool scissor = target == 0 || covered > 0;
+    if (scissor) {
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(0, covered, width, height - covered);
+    }
+    glClear(sky ? GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (scissor) glDisable(GL_SCISSOR_TEST);
   }
-  // With a sky, every pixel is written (the sky fills wherever the depth buffer is still clear),
-  // so only the depth is cleared: clearing costs a memory write a pixel on software GL (2 ms of a
-  // 1280x800 frame on llvmpipe for colour and depth).
-  glClear(list.sky && !strchr(skip, 'k') ? GL_DEPTH_BUFFER_BIT : GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glDisable(GL_SCISSOR_TEST);
 
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, g.shadow_tex);
+  if (list.shadows) {
+    // A draw without pixels that samples the shadow map, first in the view's work. llvmpipe
+    // (Mesa 22), at the first draw that samples a texture an earlier scene wrote, flushes the
+    // work queued so far and waits for it to be shaded: at the first shadowed ground draw that
+    // was the whole ground (3.2 ms of the click demo's frame at 1280x800, the main thread idle,
+    // the panel not yet queued). Here the wait finds only the shadow map's scene, long shaded.
+    glUseProgram(g.ground[1].prog);
+    glUniform1i(g.ground[1].shadow_map, 0);
+    glBindVertexArray(g.empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);  // (every vertex at the origin: no area, no fragment)
+  }
 
-  if (list.ground && !strchr(skip, 'g')) {
-    std::vector<float>& verts = ground_scratch_;
+  if (ground) {
+    std::vector<float>& verts = vertex_scratch_;
     const int square_count = ground_geometry(list.shadow_footprints, verts);
     glBindVertexArray(g.ground_vao);
     glBindBuffer(GL_ARRAY_BUFFER, g.ground_vbo);
@@ -412,13 +464,12 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
       glUniform1f(gp.diffuse, diffuse);
       glUniform1i(gp.shadows, 1);
       glUniform1i(gp.shadow_map, 0);
-      // The footprints lie on the square just drawn and nothing else is drawn yet: they replace
-      // its pixels whatever the depth (their own triangles' depths differ from the square's in the
-      // last bits), and leave its depth.
-      if (shadowed) {
-        glDepthFunc(GL_ALWAYS);
-        glDepthMask(GL_FALSE);
-      }
+      // Nothing is drawn before the square: it is drawn whatever the depth buffer holds (in the
+      // rows it covers, not cleared). The footprints lie on it: they replace its pixels whatever
+      // the depth (their own triangles' depths differ from the square's in the last bits), and
+      // leave its depth.
+      glDepthFunc(GL_ALWAYS);
+      if (shadowed) glDepthMask(GL_FALSE);
       glDrawArrays(GL_TRIANGLES, first, count);
       glDepthFunc(GL_LESS);
       glDepthMask(GL_TRUE);
@@ -438,15 +489,14 @@ void Renderer::draw_passes(const RenderList& list, unsigned target, int width, i
   }
 
   // The sky last, behind everything: its fragments run only where the depth buffer is empty.
-  if (list.sky && !strchr(skip, 'k')) {
+  if (sky) {
     glUseProgram(g.sky_prog);
     const Mat4 inv = view_proj.inverse();
     glUniformMatrix4fv(g.sky_inv_view_proj, 1, GL_FALSE, inv.data());
     glDepthFunc(GL_LEQUAL);
     glDepthMask(GL_FALSE);
     // Only the rows above where the ground covers the view: below, every fragment would fail the
-    // depth test, and software GL still walks each of their blocks (a row's margin kept).
-    const int covered = std::max(0, static_cast<int>(std::floor(list.sky_from * static_cast<float>(height))) - 1);
+    // depth test, and software GL still walks each of their blocks (and their depth is not cleared).
     glEnable(GL_SCISSOR_TEST);
     glScissor(0, covered, width, height - covered);
     glBindVertexArray(g.empty_vao);

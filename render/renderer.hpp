@@ -39,11 +39,16 @@ class Renderer {
   /// The same in two steps: the view's render list (no GL), then its passes (the window reads
   /// the list's labels and markers to draw them over the view).
   RenderList render_list(const Snapshot& snapshot, const Camera& camera, const CameraDesc& look) const;
-  void draw(const RenderList& list);
+  void draw(const RenderList& list, bool shadow_map_drawn = false);
   /// The same passes straight into the window's default framebuffer, its lower left width x
   /// height pixels (the list built for that size): the window's view at render scale 1, which
   /// saves the copy blit_to_window makes (2.4 ms of a frame at 1280x800 on llvmpipe).
-  void draw_to_window(const RenderList& list, int width, int height);
+  void draw_to_window(const RenderList& list, int width, int height, bool shadow_map_drawn = false);
+  /// The shadow map alone (and the list's instances uploaded), ahead of the `draw` or
+  /// `draw_to_window` of the same list that says `shadow_map_drawn`. On llvmpipe a draw that
+  /// samples a texture waits until the scenes writing it are rasterised: drawn and flushed
+  /// first, the map is rasterised while the caller does other work (the window builds its panel).
+  void draw_shadow_map(const RenderList& list);
   /// The framebuffer's pixels, top row first.
   Image read_back() const;
   /// The depth buffer's values in [0, 1] (1: nothing drawn), top row first.
@@ -63,15 +68,17 @@ class Renderer {
   const RenderOptions& options() const { return options_; }
 
  private:
-  /// The passes into framebuffer `target` (0: the window's), width x height from its lower left.
-  void draw_passes(const RenderList& list, unsigned target, int width, int height);
+  /// The passes into framebuffer `target` (0: the window's), width x height from its lower left:
+  /// the shadow map (with the instances' upload) and or the view.
+  enum Passes { kShadowMapPass = 1, kViewPass = 2, kAllPasses = 3 };
+  void draw_passes(const RenderList& list, unsigned target, int width, int height, int passes);
   struct Gpu;
   void make_framebuffer();
 
   RenderOptions options_;
   std::unique_ptr<Gpu> gpu_;
   Trails trails_;
-  std::vector<float> ground_scratch_;  ///< the ground's vertices, rebuilt each frame
+  std::vector<float> vertex_scratch_;  ///< vertices rebuilt each frame: the shadow map's cleared parts, then the ground
 };
 
 /// Folder holding the meshes: $DRONESIM_ASSETS/meshes, else the source tree's assets/meshes.

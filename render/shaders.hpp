@@ -109,6 +109,11 @@ uniform mat4 u_light_vp;
 void main() { gl_Position = u_light_vp * i_model * vec4(a_pos, 1.0); })";
 inline constexpr const char* kDepthFS = R"(#version 330 core
 void main() {})";
+// Rectangles of the shadow map set to the far depth (the map's clear value), positions in its
+// normalised coordinates.
+inline constexpr const char* kFarVS = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+void main() { gl_Position = vec4(a_pos.xy, 1.0, 1.0); })";
 
 inline constexpr const char* kSkyVS = R"(#version 330 core
 uniform mat4 u_inv_view_proj;

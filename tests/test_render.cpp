@@ -98,6 +98,43 @@ TEST(Render, TheDroneIsReallyDrawnInItsColour) {
   EXPECT_GT(red, 50);
 }
 
+TEST(Render, TheDepthLeftUnderTheGroundNeverReachesTheImage) {
+  // GIVEN a renderer that has drawn drones right in front of its camera (its depth buffer near
+  // everywhere they were), and one that has drawn nothing yet
+  Snapshot near_drones;
+  near_drones.ground = true;
+  for (int i = 0; i < 6; ++i) {
+    DroneSnapshot d;
+    d.p_W = Eigen::Vector3d(-2.6 + 0.25 * i, -3.4 + 0.1 * i, 2.2 + 0.15 * i);
+    d.target = d.p_W;
+    d.arm_length = 0.2;
+    d.prop_radius = 0.08;
+    d.color = Eigen::Vector3d(0.9, 0.3, 0.2);
+    for (int r = 0; r < 4; ++r) d.rotor_positions.col(r) = 0.2 * Eigen::Vector3d(std::cos(r * M_PI / 2 + M_PI / 4), std::sin(r * M_PI / 2 + M_PI / 4), 0);
+    near_drones.drones.push_back(d);
+  }
+  const Camera close_by(Eigen::Vector3d(-3, -4, 3), Eigen::Vector3d(0, 0, 1), 55.0, 400, 300);
+  gl();  // the program's context
+  Renderer used{RenderOptions{400, 300}, default_mesh_dir()};
+  used.render(near_drones, close_by, CameraDesc{});
+  Renderer fresh{RenderOptions{400, 300}, default_mesh_dir()};
+  // WHEN both draw an empty ground from a camera that sees the ground below the horizon and the
+  // sky above it (the rows under the horizon are not cleared: the ground is drawn over them)
+  Snapshot empty;
+  empty.ground = true;
+  const Camera horizon(Eigen::Vector3d(0, -6, 1.5), Eigen::Vector3d(0, 0, 1.2), 55.0, 400, 300);
+  const RenderList list = fresh.render_list(empty, horizon, CameraDesc{});
+  ASSERT_GT(list.sky_from, 0.3f);
+  ASSERT_LT(list.sky_from, 0.7f);
+  const Image a = used.render(empty, horizon, CameraDesc{}), b = fresh.render(empty, horizon, CameraDesc{});
+  // THEN the images are the same pixels: ground below, sky above, no trace of the drones
+  EXPECT_TRUE(compare_images(a, b, CompareOptions{0, 0, 0.0}).pass);
+  const auto* top = a.at(200, 5);
+  EXPECT_GT(top[2], top[0] + 40) << "sky at the top";
+  const auto* bottom = a.at(200, 295);
+  EXPECT_GT(bottom[1], bottom[2]) << "ground at the bottom";
+}
+
 // The comparator, on real renders.
 TEST(Render, TheDronesCulledPartsAreWoundOutward) {
   // GIVEN the meshes whose back faces the renderer culls (the drones' parts)

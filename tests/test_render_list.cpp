@@ -117,6 +117,27 @@ TEST(RenderList, TheSkyIsDrawnOnlyAboveWhereTheGroundCoversTheView) {
   snap.ground = true;
   const Camera rolled(Eigen::Vector3d(-4.5, -5.5, 4.0), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0.3, 0, 1).normalized(), 55.0, 870, 800, 0.05, 500.0);
   EXPECT_EQ(build_render_list(snap, rolled, CameraDesc{}, RenderListOptions{}).sky_from, 0.0f);
+  // AND (the renderer does not clear the depth under the cut) the ground must really be drawn
+  // there: short of the far plane, and not cut off by the near one. A camera 1 cm above the
+  // ground (the near plane 2 cm) has no cut; a far plane 20 m off lowers it to where rays meet
+  // the ground within 20 m of view depth
+  const Camera grazing(Eigen::Vector3d(0, 0, 0.01), Eigen::Vector3d(10, 0, 0.0), 55.0, 870, 800);
+  EXPECT_EQ(build_render_list(snap, grazing, CameraDesc{}, RenderListOptions{}).sky_from, 0.0f);
+  const Eigen::Vector3d eye(0, -6, 1.5), look(0, 0, 1.2);
+  const Camera far_off(eye, look, 55.0, 870, 800), short_sight(eye, look, Eigen::Vector3d::UnitZ(), 55.0, 870, 800, 0.02, 20.0);
+  const float full = build_render_list(snap, far_off, CameraDesc{}, RenderListOptions{}).sky_from;
+  const float cut = build_render_list(snap, short_sight, CameraDesc{}, RenderListOptions{}).sky_from;
+  EXPECT_GT(cut, 0.1f);
+  EXPECT_LT(cut, full - 0.01f);
+  const Eigen::Matrix4d sinv = (short_sight.projection() * short_sight.view()).inverse();
+  for (int i = 0; i <= 20; ++i) {
+    const double x = -1.0 + 0.1 * i, y = 2.0 * cut - 1.0;
+    const Eigen::Vector4d n = sinv * Eigen::Vector4d(x, y, -1, 1), f = sinv * Eigen::Vector4d(x, y, 1, 1);
+    const Eigen::Vector3d a = n.head<3>() / n.w(), d = f.head<3>() / f.w() - a;
+    ASSERT_LT(d.z(), 0.0);
+    const Eigen::Vector3d p = a + d * (-a.z() / d.z());
+    EXPECT_LT((p - eye).dot((look - eye).normalized()), 20.0) << i;
+  }
 }
 
 TEST(RenderList, MarkersAndLinesFollowTheLook) {
