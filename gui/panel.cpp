@@ -1,6 +1,7 @@
 #include "gui/panel.hpp"
 
 #include "gui/camera_inset.hpp"
+#include "gui/polyline.hpp"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -52,7 +53,9 @@ FieldValue numbers(std::initializer_list<double> v) { return {std::vector<double
 
 FieldValue vec(const Eigen::VectorXd& v) { return {std::vector<double>(v.data(), v.data() + v.size()), {}}; }
 
-constexpr float kPlotLineWidth = 2.0f;  ///< pixels
+constexpr float kPlotLineWidth = 2.0f;   ///< pixels
+constexpr float kPlotsBgAlpha = 0.8f;    ///< the plots window's background over the view
+constexpr float kPlotTolerance = 0.25f;  ///< pixels: a trace's points this close to the line drawn are left out
 
 /// The points of a trace as drawn: samples that fall in one pixel column become that column's
 /// extremes in time order (one point where they span under a pixel), so a smooth trace costs a
@@ -84,9 +87,11 @@ std::vector<ImVec2> column_extremes(const std::deque<float>& v, XFn X, YFn Y, co
 
 /// A line plot of several series sharing one time axis, with an optional shaded band.
 /// The vertical range spans at least `min_span` (so sub-millimetre noise is not blown up to
-/// fill the plot); its two labels get as many digits as it takes to tell them apart.
-void plot(const char* label, const std::deque<float>& t, std::initializer_list<std::pair<const std::deque<float>*, ImU32>> series,
-          float height, float min_span, float band_lo = NAN, float band_hi = NAN) {
+/// fill the plot); its two labels get as many digits as it takes to tell them apart. Returns its
+/// rectangle (screen pixels).
+std::pair<ImVec2, ImVec2> plot(const char* label, const std::deque<float>& t,
+                               std::initializer_list<std::pair<const std::deque<float>*, ImU32>> series, float height, float min_span,
+                               float band_lo = NAN, float band_hi = NAN) {
   const ImVec2 size(ImGui::GetContentRegionAvail().x, height);
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
   const ImVec2 p1(p0.x + size.x, p0.y + size.y);
@@ -96,7 +101,7 @@ void plot(const char* label, const std::deque<float>& t, std::initializer_list<s
   // The title inside the plot, at its top right (the range's labels are at the left).
   const ImVec2 title = ImGui::CalcTextSize(label);
   dl->AddText(ImVec2(std::max(p0.x + 60.0f, p1.x - title.x - 4.0f), p0.y + 1), IM_COL32(150, 160, 175, 255), label);
-  if (t.size() < 2) return;
+  if (t.size() < 2) return {p0, p1};
   float lo = 1e30f, hi = -1e30f;
   for (const auto& [s, c] : series) {
     for (float v : *s) {
@@ -122,9 +127,10 @@ void plot(const char* label, const std::deque<float>& t, std::initializer_list<s
     dl->AddRectFilled(ImVec2(p0.x, Y(band_lo)), ImVec2(p1.x, Y(lo)), IM_COL32(160, 60, 60, 70));
   }
   for (const auto& [s, c] : series) {
-    const std::vector<ImVec2> pts = column_extremes(*s, X, Y, t);
     // An integer width: ImGui draws it with its baked line texture, two triangles a segment
     // (1.5 took six): llvmpipe pays per triangle, and the plots were most of the panel's cost.
+    // The points within a quarter pixel of the line through their neighbours are left out.
+    const std::vector<ImVec2> pts = simplify_polyline(column_extremes(*s, X, Y, t), kPlotTolerance);
     dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, 0, kPlotLineWidth);
   }
   char top[32], bottom[32];
@@ -135,6 +141,7 @@ void plot(const char* label, const std::deque<float>& t, std::initializer_list<s
   }
   dl->AddText(ImVec2(p0.x + 3, p0.y + 1), IM_COL32(180, 180, 180, 255), top);
   dl->AddText(ImVec2(p0.x + 3, p1.y - 14), IM_COL32(180, 180, 180, 255), bottom);
+  return {p0, p1};
 }
 
 /// The numbers that decide the poles, to know when to recompute them.
@@ -490,7 +497,41 @@ void Panel::world_section(LoopState& loop) {
   ImGui::Checkbox("as fast as possible", &loop.as_fast_as_possible);
 }
 
-void Panel::plots_window(int width, int height) {
+namespace {
+
+/// The current window's background, below its title bar, less the rectangles in `covered` (rows
+/// of one width, top to bottom: the plots), into the background draw list.
+void plots_background(const std::vector<std::pair<ImVec2, ImVec2>>& covered) {
+  const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+  const float x0 = pos.x, x1 = pos.x + size.x, y0 = pos.y + ImGui::GetFrameHeight(), y1 = pos.y + size.y;
+  ImU32 colour = ImGui::GetColorU32(ImGuiCol_WindowBg);
+  colour = (colour & ~IM_COL32_A_MASK) | (static_cast<ImU32>(kPlotsBgAlpha * 255.0f + 0.5f) << IM_COL32_A_SHIFT);
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const auto fill = [&](float ax, float ay, float bx, float by) {
+    ax = std::max(ax, x0), ay = std::max(ay, y0), bx = std::min(bx, x1), by = std::min(by, y1);
+    if (bx > ax && by > ay) dl->AddRectFilled(ImVec2(ax, ay), ImVec2(bx, by), colour);
+  };
+  // What of the plots shows: within the window's clip rectangle (a window smaller than its
+  // plots scrolls them).
+  const ImVec2 clip0 = ImGui::GetWindowDrawList()->GetClipRectMin(), clip1 = ImGui::GetWindowDrawList()->GetClipRectMax();
+  if (covered.empty()) return fill(x0, y0, x1, y1);
+  const float left = std::max(covered.front().first.x, clip0.x), right = std::min(covered.front().second.x, clip1.x);
+  if (right <= left) return fill(x0, y0, x1, y1);
+  fill(x0, y0, left, y1);
+  fill(right, y0, x1, y1);
+  float y = y0;
+  for (const auto& [a, b] : covered) {
+    const float top = std::max(a.y, clip0.y), bottom = std::min(b.y, clip1.y);
+    if (bottom <= top) continue;
+    fill(left, y, right, top);
+    y = std::max(y, bottom);
+  }
+  fill(left, y, right, y1);
+}
+
+}  // namespace
+
+void Panel::plots_window(int width, int height, bool background_around) {
   // Its own window, movable, resizable and collapsible (or closed: the panel's checkbox), first
   // placed in the 3D view's lower left, where the default cameras leave the foreground ground
   // (placed again when the window's size changes), so gains and their effect are seen together
@@ -503,10 +544,15 @@ void Panel::plots_window(int width, int height) {
   plots_placed_h_ = height;
   ImGui::SetNextWindowPos(ImVec2(8.0f, static_cast<float>(height) - h - 8.0f), when);
   ImGui::SetNextWindowSize(ImVec2(w, h), when);
-  ImGui::SetNextWindowBgAlpha(0.8f);
   const World& world = in_->session().world();
   const std::size_t drone = hist_drone_ < world.size() ? hist_drone_ : 0;
   const std::string title = "Plots: " + world.drone(drone).desc->name + " (last 10 s)###plots";
+  // The window's background (its style's colour at 0.8 alpha over the view) is drawn here, in
+  // the background draw list, and only where the plots leave it showing: the plots are opaque,
+  // and on software GL every pixel drawn costs (drawn whole, under them, it was 3-5 % of the
+  // click demo's frame). The same pixels, less the ones drawn for nothing.
+  // (A transparent background draws nothing and keeps the border, which NoBackground leaves out.)
+  ImGui::SetNextWindowBgAlpha(background_around ? 0.0f : kPlotsBgAlpha);
   if (!ImGui::Begin(title.c_str(), &show_plots_, ImGuiWindowFlags_NoFocusOnAppearing)) {
     ImGui::End();
     return;
@@ -516,22 +562,26 @@ void Panel::plots_window(int width, int height) {
   const float avail = std::max(180.0f, ImGui::GetContentRegionAvail().y - 6.0f * ImGui::GetStyle().ItemSpacing.y - 4.0f);
   const bool imu = !hs.imu[0].empty() && hs.imu[0].size() == hs.t.size();
   const auto rows = [&](float weight) { return avail * weight / (imu ? 8.2f : 7.0f); };
+  std::vector<std::pair<ImVec2, ImVec2>> drawn;  // the plots' rectangles, top to bottom
   // Per axis: the position (solid) over its reference (faint), at least 10 cm tall.
-  plot("x, reference (faint), m", hs.t, {{&hs.xr, IM_COL32(230, 80, 70, 110)}, {&hs.x, kAxisColours[0]}}, rows(1.0f), 0.1f);
-  plot("y, m", hs.t, {{&hs.yr, IM_COL32(90, 190, 90, 110)}, {&hs.y, kAxisColours[1]}}, rows(1.0f), 0.1f);
-  plot("z, m", hs.t, {{&hs.zr, IM_COL32(90, 140, 240, 110)}, {&hs.z, kAxisColours[2]}}, rows(1.0f), 0.1f);
-  plot("tilt (orange), att. error, deg", hs.t, {{&hs.tilt, IM_COL32(240, 160, 60, 255)}, {&hs.att_err, IM_COL32(230, 230, 230, 255)}},
-       rows(1.3f), 2.0f);
+  drawn.push_back(
+      plot("x, reference (faint), m", hs.t, {{&hs.xr, IM_COL32(230, 80, 70, 110)}, {&hs.x, kAxisColours[0]}}, rows(1.0f), 0.1f));
+  drawn.push_back(plot("y, m", hs.t, {{&hs.yr, IM_COL32(90, 190, 90, 110)}, {&hs.y, kAxisColours[1]}}, rows(1.0f), 0.1f));
+  drawn.push_back(plot("z, m", hs.t, {{&hs.zr, IM_COL32(90, 140, 240, 110)}, {&hs.z, kAxisColours[2]}}, rows(1.0f), 0.1f));
+  drawn.push_back(plot("tilt (orange), att. error, deg", hs.t,
+                       {{&hs.tilt, IM_COL32(240, 160, 60, 255)}, {&hs.att_err, IM_COL32(230, 230, 230, 255)}}, rows(1.3f), 2.0f));
   const QuadrotorModel& m = world.drone(drone).quad->model();
-  plot("thrust, N", hs.t, {{&hs.thrust, IM_COL32(200, 120, 240, 255)}}, rows(1.2f),
-       static_cast<float>(0.1 * m.mass * world.scene().world.gravity));
-  plot("rotor speeds, rad/s (red: beyond limits)", hs.t,
-       {{&hs.w[0], kAxisColours[0]}, {&hs.w[1], kAxisColours[1]}, {&hs.w[2], kAxisColours[2]}, {&hs.w[3], IM_COL32(230, 200, 60, 255)}},
-       rows(1.5f), 1.0f, static_cast<float>(m.w_min), static_cast<float>(m.w_max));
+  drawn.push_back(plot("thrust, N", hs.t, {{&hs.thrust, IM_COL32(200, 120, 240, 255)}}, rows(1.2f),
+                       static_cast<float>(0.1 * m.mass * world.scene().world.gravity)));
+  drawn.push_back(
+      plot("rotor speeds, rad/s (red: beyond limits)", hs.t,
+           {{&hs.w[0], kAxisColours[0]}, {&hs.w[1], kAxisColours[1]}, {&hs.w[2], kAxisColours[2]}, {&hs.w[3], IM_COL32(230, 200, 60, 255)}},
+           rows(1.5f), 1.0f, static_cast<float>(m.w_min), static_cast<float>(m.w_max)));
   if (imu) {
-    plot("IMU specific force x, y, z, m/s^2", hs.t,
-         {{&hs.imu[0], kAxisColours[0]}, {&hs.imu[1], kAxisColours[1]}, {&hs.imu[2], kAxisColours[2]}}, rows(1.2f), 1.0f);
+    drawn.push_back(plot("IMU specific force x, y, z, m/s^2", hs.t,
+                         {{&hs.imu[0], kAxisColours[0]}, {&hs.imu[1], kAxisColours[1]}, {&hs.imu[2], kAxisColours[2]}}, rows(1.2f), 1.0f));
   }
+  if (background_around) plots_background(drawn);
   ImGui::End();
 }
 
@@ -721,7 +771,7 @@ void Panel::draw(int width, int height, LoopState& loop) {
   ImGui::SameLine();
   if (ImGui::Button("Quit (Esc)")) loop.quit = true;
   ImGui::End();
-  if (show_plots_) plots_window(width, height);
+  if (show_plots_) plots_window(width, height, loop.plots_background_around);
   if (loop.fps > 0.0) view_overlay(width - static_cast<int>(pw));
 }
 

@@ -37,6 +37,9 @@ struct LoopState {
   /// The window has cleared the panel's strip to panel_backdrop() itself, so the panel leaves out
   /// its background (a textured, blended quad over a third of the window: 1 ms a frame on llvmpipe).
   bool panel_backdrop_cleared = false;
+  /// The plots window's background is drawn by the panel, only where the plots (opaque) leave
+  /// it showing: the same pixels as ImGui's whole background (false; tested), fewer drawn.
+  bool plots_background_around = true;
   static constexpr double kTargetFps = 30.0;
   static constexpr double kMinScale = 0.5;
 };
@@ -99,7 +102,7 @@ class Panel final : public TickListener {
   void obstacles_section();
   void sensors_section();
   void sample();
-  void plots_window(int width, int height);
+  void plots_window(int width, int height, bool background_around);
   void metrics_section(std::size_t focus, LoopState& loop);
   void poles_section(std::size_t focus);
   void keys_section();

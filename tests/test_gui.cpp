@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 
 #include "engine/runner.hpp"
@@ -25,6 +26,7 @@
 #include "gui/interaction.hpp"
 #include "gui/overlay.hpp"
 #include "gui/panel.hpp"
+#include "gui/polyline.hpp"
 #include "render/capture.hpp"
 #include "render/gl_context.hpp"
 #include "render/onboard.hpp"
@@ -55,6 +57,63 @@ double not_blank(const Image& img) {
   }
   return static_cast<double>(differ) / (static_cast<double>(img.width) * img.height);
 }
+
+/// The panel drawn by ImGui into a renderer's framebuffer, as the window draws it: an ImGui
+/// context while it lives; each frame drawn three times (the windows' sizes settle in a frame)
+/// over what `under` draws, the last one read back.
+class PanelFrames {
+ public:
+  PanelFrames(Renderer& renderer, Panel& panel) : renderer_(renderer), panel_(panel), context_(ImGui::CreateContext()) {
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui::StyleColorsDark();
+    ready_ = ImGui_ImplOpenGL3_Init("#version 330");
+  }
+  ~PanelFrames() {
+    if (ready_) ImGui_ImplOpenGL3_Shutdown();
+    ImGui::DestroyContext(context_);
+  }
+  PanelFrames(const PanelFrames&) = delete;
+  PanelFrames& operator=(const PanelFrames&) = delete;
+  bool ready() const { return ready_; }
+  Image frame(LoopState loop, const std::function<void()>& under) {
+    Image out;
+    for (int k = 0; k < 3; ++k) {
+      under();
+      renderer_.bind_framebuffer();
+      ImGui::GetIO().DisplaySize = ImVec2(static_cast<float>(renderer_.options().width), static_cast<float>(renderer_.options().height));
+      ImGui::GetIO().DeltaTime = 1.0f / 30.0f;
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui::NewFrame();
+      panel_.draw(renderer_.options().width, renderer_.options().height, loop);
+      ImGui::Render();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      out = renderer_.read_back();
+    }
+    return out;
+  }
+
+ private:
+  Renderer& renderer_;
+  Panel& panel_;
+  ImGuiContext* context_;
+  bool ready_ = false;
+};
+
+/// The panel scene flown to time t, with a panel listening and a 900 x 600 renderer to draw the
+/// panel over.
+struct PanelScene {
+  explicit PanelScene(double t) {
+    session.add_listener(&panel);
+    session.step_until(t);
+  }
+  Scene s = load_scene(test::source_path("tests/scenes/render_panel.yaml"));
+  HeadlessGl gl;
+  Session session{s, {}};
+  Interaction input{session, 900, 600};
+  Panel panel{input};
+  Renderer renderer{RenderOptions{900, 600}, default_mesh_dir()};
+  PanelFrames frames{renderer, panel};
+};
 
 }  // namespace
 
@@ -159,41 +218,20 @@ obstacles:
 TEST(Panel, ABackdropClearedByTheWindowLooksAsThePanelsOwnBackground) {
   // GIVEN the panel scene, and the panel drawn twice into a strip: over the window's old clear
   // colour with its own background, and over panel_backdrop() without it (as the window draws it)
-  const Scene s = load_scene(test::source_path("tests/scenes/render_panel.yaml"));
-  HeadlessGl gl;
-  Session session(s, {});
-  Interaction input(session, 900, 600);
-  Panel panel(input);
-  session.add_listener(&panel);
-  session.step_until(0.5);
-  Renderer renderer(RenderOptions{900, 600}, default_mesh_dir());
-  ImGuiContext* context = ImGui::CreateContext();
-  ImGui::GetIO().IniFilename = nullptr;
-  ImGui::StyleColorsDark();
-  ASSERT_TRUE(ImGui_ImplOpenGL3_Init("#version 330"));
+  PanelScene ps(0.5);
+  auto& [s, gl, session, input, panel, renderer, frames] = ps;
+  ASSERT_TRUE(frames.ready());
   const auto frame = [&](bool cleared) {
     LoopState loop;
     loop.panel_backdrop_cleared = cleared;
     const std::array<float, 3> under = cleared ? panel_backdrop() : std::array<float, 3>{0.1f, 0.1f, 0.12f};
-    Image out;
-    for (int k = 0; k < 3; ++k) {  // the same layout each time (the panel's sizes settle in a frame)
+    return frames.frame(loop, [&] {
       renderer.bind_framebuffer();
       glClearColor(under[0], under[1], under[2], 1.0f);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      ImGui::GetIO().DisplaySize = ImVec2(900, 600);
-      ImGui::GetIO().DeltaTime = 1.0f / 30.0f;
-      ImGui_ImplOpenGL3_NewFrame();
-      ImGui::NewFrame();
-      panel.draw(900, 600, loop);
-      ImGui::Render();
-      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-      out = renderer.read_back();
-    }
-    return out;
+    });
   };
   const Image own = frame(false), backdrop = frame(true);
-  ImGui_ImplOpenGL3_Shutdown();
-  ImGui::DestroyContext(context);
   // THEN the panel's strip is the same to the level, and the panel is in it
   const int x0 = 900 - static_cast<int>(panel_width(900));
   long differ = 0, text = 0;
@@ -206,6 +244,37 @@ TEST(Panel, ABackdropClearedByTheWindowLooksAsThePanelsOwnBackground) {
   }
   EXPECT_EQ(differ, 0);
   EXPECT_GT(text, 1000) << "the panel's text is in the strip";
+}
+
+TEST(Panel, ThePlotsBackgroundDrawnAroundThePlotsGivesImGuisOwnPixels) {
+  // GIVEN the panel scene in flight, its plots window over the 3D view, drawn twice: with ImGui's
+  // background for the window, and with the background drawn only where the plots leave it
+  PanelScene ps(1.5);
+  auto& [s, gl, session, input, panel, renderer, frames] = ps;
+  ASSERT_TRUE(frames.ready());
+  const Snapshot snap = take_snapshot(session.world());
+  const auto frame = [&](bool around) {
+    LoopState loop;
+    loop.plots_background_around = around;
+    return frames.frame(loop, [&] { renderer.draw(snap, input.camera(snap), s.camera); });
+  };
+  const Image whole = frame(false), around = frame(true), view = renderer.render(snap, input.camera(snap), s.camera);
+  // THEN every pixel is the same, and the plots window is there: over the view's lower left its
+  // pixels differ from the bare view's, darkened by the background
+  long differ = 0, covered = 0, darker = 0;
+  for (int y = 0; y < 600; ++y) {
+    for (int x = 0; x < 900; ++x) {
+      const std::uint8_t *a = whole.at(x, y), *b = around.at(x, y), *v = view.at(x, y);
+      for (int c = 0; c < 3; ++c) differ += a[c] != b[c];
+      if (x < 300 && y > 300) {
+        covered += a[0] != v[0] || a[1] != v[1] || a[2] != v[2];
+        darker += a[0] + a[1] + a[2] + 90 < v[0] + v[1] + v[2];
+      }
+    }
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(covered, 30000) << "the plots window over the view's lower left";
+  EXPECT_GT(darker, 20000);
 }
 
 TEST(Cli, GuiOverlayFramesShowThePanel) {
@@ -323,6 +392,44 @@ TEST(Panel, PlotsTakeEverySampleAtTheLogRateWithoutFrames) {
   const double expected = 1.0 * s.world.log_hz;
   EXPECT_GE(static_cast<double>(panel.plot_samples()), expected);
   EXPECT_LE(static_cast<double>(panel.plot_samples()), expected + 1.0);
+}
+
+TEST(Panel, APlottedTraceDropsOnlyPointsWithinItsToleranceOfTheLineDrawn) {
+  struct P {
+    float x, y;
+  };
+  // GIVEN a trace as the plots draw it, a point a pixel column: flat (hover), a smooth step
+  // response, a one-column spike and sub-pixel noise
+  std::vector<P> trace;
+  for (int i = 0; i < 400; ++i) {
+    const float x = static_cast<float>(i);
+    float y = 50.0f;
+    if (i >= 100) y -= 30.0f * (1.0f - std::exp(-(x - 100.0f) / 25.0f)) * std::cos((x - 100.0f) / 15.0f);
+    if (i == 250) y -= 12.0f;
+    if (i >= 300) y += 0.2f * std::sin(x * 1.7f);
+    trace.push_back({x, y});
+  }
+  // WHEN it is simplified to a quarter pixel
+  const float tol = 0.25f;
+  const std::vector<P> kept = simplify_polyline(trace, tol);
+  // THEN its ends are kept, the spike too, and every point left out is within the tolerance
+  // of the line drawn (the segment of the kept points around it)
+  ASSERT_GE(kept.size(), 2u);
+  EXPECT_EQ(kept.front().x, 0.0f);
+  EXPECT_EQ(kept.back().x, 399.0f);
+  EXPECT_TRUE(std::any_of(kept.begin(), kept.end(), [](const P& p) { return p.x == 250.0f; })) << "the spike";
+  std::size_t seg = 0;
+  for (const P& p : trace) {
+    while (seg + 1 < kept.size() && kept[seg + 1].x < p.x) ++seg;
+    const std::size_t next = std::min(seg + 1, kept.size() - 1);
+    EXPECT_LE(distance_to_segment(p, kept[seg], kept[next]), tol + 1e-4f) << p.x;
+  }
+  // AND the flat run is one segment: far fewer points to draw than columns
+  EXPECT_LT(kept.size(), trace.size() / 3);
+  EXPECT_EQ(std::count_if(kept.begin(), kept.end(), [](const P& p) { return p.x > 0.0f && p.x < 99.0f; }), 0) << "the flat run";
+  // AND a straight trace keeps its ends only; fewer than three points are left as they are
+  EXPECT_EQ(simplify_polyline(std::vector<P>{{0, 0}, {1, 1}, {2, 2}, {3, 3}}, tol).size(), 2u);
+  EXPECT_EQ(simplify_polyline(std::vector<P>{{0, 0}, {5, 9}}, tol).size(), 2u);
 }
 
 TEST(Panel, WidthFollowsTheWindow) {
