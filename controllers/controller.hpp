@@ -12,6 +12,8 @@
 //                       loop tau = J K_w (w_d - w) + w x J w, then the mixer
 #pragma once
 
+#include <cstddef>
+
 #include <memory>
 #include <string>
 #include <string_view>
@@ -84,6 +86,9 @@ class Controller {
   virtual void reset() = 0;
   /// New gains while running: the integral states carry over, so the output does not jump.
   virtual void set_config(const ControllerConfig& config) = 0;
+  /// sizeof the whole object, so that its owner can ask the caches for it ahead of update()
+  /// (a large swarm's controllers lie beyond them).
+  virtual std::size_t object_bytes() const = 0;
 
   /// The mixer's verdict on the last command: true when it had to clip (for anti-windup).
   void report_saturation(bool saturated) { saturated_ = saturated; }
@@ -108,6 +113,7 @@ class OpenLoopController final : public Controller {
   Wrench update(const State& x, const Setpoint& sp) override;
   void reset() override {}
   void set_config(const ControllerConfig& config) override { config_ = config; }
+  std::size_t object_bytes() const override { return sizeof(*this); }
 };
 
 /// Position PID -> geometric (or Euler PD) attitude -> wrench.
@@ -117,6 +123,7 @@ class CascadedController final : public Controller {
   Wrench update(const State& x, const Setpoint& sp) override;
   void reset() override;
   void set_config(const ControllerConfig& config) override;
+  std::size_t object_bytes() const override { return sizeof(*this); }
   /// Sets the position integrators (N), e.g. to linearise the closed loop.
   void set_integral(const Eigen::Vector3d& i) { position_.set_integral(i); }
 
@@ -135,6 +142,7 @@ class ExternalController final : public Controller {
   Wrench update(const State& x, const Setpoint& sp) override;
   void reset() override;
   void set_config(const ControllerConfig& config) override { config_ = config; }
+  std::size_t object_bytes() const override { return sizeof(*this); }
   /// rotors: [w1..w4] rad/s; wrench: [T, tau_x, tau_y, tau_z]; ctbr: [T, w_x, w_y, w_z] (body).
   void set_command(const Eigen::Vector4d& u) {
     command_ = u;

@@ -34,6 +34,7 @@ class LqrController final : public Controller {
   Wrench update(const State& x, const Setpoint& sp) override;
   void reset() override;
   void set_config(const ControllerConfig& config) override;
+  std::size_t object_bytes() const override { return sizeof(*this); }
   const LqrDesign& design() const { return design_; }
   /// The longest position error the linear law sees, m (farther setpoints are approached
   /// through a reference this far along the error). The lesson's 1 m steps are within it.

@@ -52,6 +52,7 @@ void World::tear_down() {
   obstacle_motion_.clear();
   obstacle_shapes_.clear();
   drones_.clear();
+  addresses_.clear();
   ground_.reset();
   ground_shape_.reset();
   solver_.reset();
@@ -146,6 +147,7 @@ void World::build() {
     if (wind_desc_.dryden.enabled) start_dryden(r, i);
     drones_.push_back(std::move(r));
   }
+  for (std::size_t i = 0; i < drones_.size(); ++i) note_addresses(i);
 }
 
 void World::start_dryden(DroneRuntime& d, std::size_t i) {
@@ -367,6 +369,7 @@ std::string World::set_controller(std::size_t i, const ctrl::ControllerConfig& c
     d.control_every = every;
     d.control_phase = tick_ % every;
   }
+  note_addresses(i);
   return {};
 }
 
@@ -436,23 +439,28 @@ void World::mark_crashed(DroneRuntime& d, const std::string& why) {
   d.quad->set_rotor_commands(Eigen::Vector4d::Zero());
 }
 
-void World::prefetch(const DroneRuntime& d) {
+void World::note_addresses(std::size_t i) {
+  const DroneRuntime& d = drones_[i];
+  if (addresses_.size() != drones_.size()) addresses_.resize(drones_.size());
+  addresses_[i] = {&d, d.quad.get(), &d.quad->body(), d.controller.get(), d.controller->object_bytes(), d.control_every, d.control_phase};
+}
+
+void World::prefetch(const PrefetchEntry& e) const {
   // A drone's state lies in four heap objects (its runtime, its Quadrotor, the rigid body, the
   // controller), about 3 kB; beyond the caches (thousands of drones) the pass waits on each in
-  // turn unless they are asked for a few drones ahead.
+  // turn unless they are asked for a few drones ahead. The controller only on its ticks.
   const auto lines = [](const void* p, std::size_t from, std::size_t to) {
     for (std::size_t off = from; off < to; off += 64) __builtin_prefetch(static_cast<const char*>(p) + off);
   };
-  lines(&d, 0, 256);
-  lines(&d, 384, 512);
-  const Quadrotor* q = d.quad.get();
-  lines(q, 0, sizeof(Quadrotor));
-  const btRigidBody* b = &q->body();
+  lines(e.runtime, 0, 256);
+  lines(e.runtime, 384, 512);
+  lines(e.quad, 0, sizeof(Quadrotor));
+  const auto* b = static_cast<const btRigidBody*>(e.body);
   lines(b, 0, 192);
   lines(&b->getInvInertiaTensorWorld(), 0, 64);
   lines(&b->getLinearVelocity(), 0, 64);
   lines(&b->getTotalForce(), 0, 64);
-  lines(d.controller.get(), 0, 256);
+  if (tick_ % e.control_every == e.control_phase) lines(e.controller, 0, e.controller_bytes);
 }
 
 bool World::advance(std::size_t i) {
@@ -522,7 +530,7 @@ void World::step() {
   const bool ask_ahead = drones_.size() >= kPrefetchFrom;
   const auto chunk = [this, ask_ahead](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      if (ask_ahead && i + kPrefetchAhead < end) prefetch(drones_[i + kPrefetchAhead]);
+      if (ask_ahead && i + kPrefetchAhead < end) prefetch(addresses_[i + kPrefetchAhead]);
       if (drones_[i].in_world) diverged_[i] = advance(i) ? 0 : 1;
     }
   };

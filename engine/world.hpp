@@ -175,8 +175,21 @@ class World {
   /// Ticks between the attitude's sign references at most (a half turn in 8 ms is 390 rad/s at 1 kHz).
   static constexpr long kSettleEvery = 8;
   static constexpr std::size_t kPrefetchAhead = 4;  ///< drones ahead whose state advance() asks the caches for
-  static constexpr std::size_t kPrefetchFrom = 2048;  ///< from this many drones (fewer fit the caches: no gain, 2 % cost at 1000)
-  static void prefetch(const DroneRuntime& d);
+  /// From this many drones (3 kB each: fewer fit a core's 1 MiB L2 with Bullet's bodies).
+  static constexpr std::size_t kPrefetchFrom = 256;
+  /// Where drone i's state lies, read ahead of its turn without touching the drone's own memory
+  /// (each address there would be a cache miss of its own before the prefetch could be asked).
+  /// Only hints: an entry out of date costs speed, never correctness (a prefetch never faults).
+  struct PrefetchEntry {
+    const void* runtime;
+    const void* quad;
+    const void* body;
+    const void* controller;
+    std::size_t controller_bytes;
+    long control_every, control_phase;
+  };
+  void note_addresses(std::size_t i);
+  void prefetch(const PrefetchEntry& e) const;
 
   const Scene* scene_;
   std::uint64_t seed_;
@@ -204,6 +217,7 @@ class World {
   std::map<const QuadrotorModel*, const Airframe*> airframe_of_;  ///< model -> its airframe
 
   std::vector<DroneRuntime> drones_;
+  std::vector<PrefetchEntry> addresses_;  ///< per drone, for prefetch()
   std::map<std::pair<int, int>, long> last_touch_;           ///< drone pair -> last tick they were in contact
   std::map<std::pair<int, int>, long> last_obstacle_touch_;  ///< (drone, obstacle) -> last tick in contact
   std::vector<ObstacleDesc> obstacles_;                      ///< the scene's, then those added (World::add_obstacle)
