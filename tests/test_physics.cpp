@@ -2,7 +2,9 @@
 // forces applied once per step, crash handling, determinism; the trimmed Bullet world against Bullet's own.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "engine/runner.hpp"
@@ -455,6 +457,10 @@ std::vector<double> bullet_scene_trace(bool ccd, int steps) {
   }
   std::vector<double> trace;
   for (int k = 0; k < steps; ++k) {
+    // Forces and torques of their own on two bodies (the solver turns them into impulses).
+    tumbler.applyCentralForce(btVector3(0.01, -0.02, 0.2));
+    tumbler.applyTorque(btVector3(1e-4, -2e-4, 5e-5));
+    thrown.applyTorque(btVector3(-3e-4, 0.0, 1e-4));
     world.stepSimulation(1e-3, 0);
     for (const auto& b : bodies) {
       if (b->isStaticObject()) continue;
@@ -481,9 +487,61 @@ TEST(FlightWorld, StepsEveryBodyBitForBitAsBulletsOwnWorld) {
   // THEN every transform and velocity is the same to the bit, step by step
   ASSERT_EQ(bullet.size(), ours.size());
   for (std::size_t k = 0; k < bullet.size(); ++k) {
-    ASSERT_EQ(bullet[k], ours[k]) << "value " << k % 72 << " of step " << k / 72;
+    // The bits, not ==: a -0 where Bullet has +0 would show in telemetry.
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(bullet[k]), std::bit_cast<std::uint64_t>(ours[k])) << "value " << k % 72 << " of step " << k / 72;
   }
   EXPECT_EQ(bullet_scene_trace<btDiscreteDynamicsWorld>(false, 300), bullet_scene_trace<FlightDynamicsWorld>(false, 300));
+}
+
+namespace {
+
+/// Bullet's solver, counting the bodies it is handed.
+struct CountingSolver : btSequentialImpulseConstraintSolver {
+  long bodies = 0;
+  btScalar solveGroup(btCollisionObject** b, int nb, btPersistentManifold** m, int nm, btTypedConstraint** c, int nc,
+                      const btContactSolverInfo& info, btIDebugDraw* draw, btDispatcher* dispatcher) override {
+    bodies += nb;
+    return btSequentialImpulseConstraintSolver::solveGroup(b, nb, m, nm, c, nc, info, draw, dispatcher);
+  }
+};
+
+/// Bodies handed to the solver over 10 steps: ten boxes in the air far apart, one on a slab.
+template <class W>
+long bodies_solved() {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  CountingSolver solver;
+  W world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, -9.81));
+  btBoxShape slab(btVector3(50, 50, 1)), box(btVector3(0.1, 0.1, 0.03));
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  const auto add = [&](btCollisionShape* shape, double mass, const btVector3& p) {
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
+    info.m_startWorldTransform.setOrigin(p);
+    bodies.push_back(std::make_unique<btRigidBody>(info));
+    bodies.back()->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(bodies.back().get());
+  };
+  add(&slab, 0, btVector3(0, 0, -1));
+  for (int i = 0; i < 10; ++i) add(&box, 0.03, btVector3(i, 0, 5));
+  add(&box, 0.03, btVector3(0, 3, 0.03));  // resting on the slab
+  for (int k = 0; k < 10; ++k) world.stepSimulation(1e-3, 0);
+  for (const auto& b : bodies) world.removeRigidBody(b.get());
+  return solver.bodies;
+}
+
+}  // namespace
+
+TEST(FlightWorld, HandsTheSolverOnlyTheBodiesInContact) {
+  // GIVEN ten boxes in the air, apart, and one resting on the ground
+  // WHEN ten steps are taken in Bullet's world and in the simulator's
+  // THEN Bullet's solver is handed all eleven every step, ours only the one in contact (the others
+  // get their velocity update directly: the test above checks that it is the solver's, bit for bit)
+  EXPECT_EQ(bodies_solved<btDiscreteDynamicsWorld>(), 110);
+  EXPECT_EQ(bodies_solved<FlightDynamicsWorld>(), 10);
 }
 
 TEST(FlightWorld, TheCcdBodyIsStoppedByTheWallItWouldOtherwiseTunnelThrough) {
