@@ -527,7 +527,7 @@ void World::step() {
   v_before_.resize(drones_.size());
   w_before_.resize(drones_.size());
   diverged_.assign(drones_.size(), 0);
-  const bool ask_ahead = drones_.size() >= kPrefetchFrom;
+  const bool ask_ahead = drones_.size() >= kPrefetchFrom && addresses_.size() == drones_.size();
   const auto chunk = [this, ask_ahead](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       if (ask_ahead && i + kPrefetchAhead < end) prefetch(addresses_[i + kPrefetchAhead]);
