@@ -414,22 +414,23 @@ TEST(Faults, ALostPropellerLeavesThreeRotorsOfThrustAndAStuckMotorIgnoresItsComm
 
 namespace {
 
-/// A small Bullet scene stepped by world type W: a tumbling box dropped onto a slab, a second box
-/// thrown into it, a damped box, and a fast sphere fired at a thin wall (with a CCD threshold
-/// when `ccd`). Returns, per step, 18 numbers per dynamic body (per row: the basis row, the
-/// origin's, the linear and the angular velocity's coordinate), the sphere's last.
-template <class W>
-std::vector<double> bullet_scene_trace(bool ccd, int steps) {
+/// A bare Bullet world of type W (Bullet's own or the simulator's) with solver S, gravity along
+/// -z, and the bodies added to it (removed again before the world goes).
+template <class W, class S = btSequentialImpulseConstraintSolver>
+struct BareBullet {
   btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
+  btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  W world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(btVector3(0, 0, -9.81));
-  btBoxShape slab(btVector3(50, 50, 1)), box(btVector3(0.1, 0.1, 0.03)), wall(btVector3(0.01, 2, 2));
-  btSphereShape ball(0.01);
+  S solver;
+  W world{&dispatcher, &broadphase, &solver, &config};
   std::vector<std::unique_ptr<btRigidBody>> bodies;
-  const auto add = [&](btCollisionShape* shape, double mass, const btVector3& p) -> btRigidBody& {
+
+  BareBullet() { world.setGravity(btVector3(0, 0, -9.81)); }
+  ~BareBullet() {
+    for (const auto& b : bodies) world.removeRigidBody(b.get());
+  }
+  /// A body of `mass` (0: static) at p, never deactivated.
+  btRigidBody& add(btCollisionShape* shape, double mass, const btVector3& p) {
     btVector3 inertia(0, 0, 0);
     if (mass > 0) shape->calculateLocalInertia(mass, inertia);
     btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
@@ -438,18 +439,29 @@ std::vector<double> bullet_scene_trace(bool ccd, int steps) {
     bodies.back()->setActivationState(DISABLE_DEACTIVATION);
     world.addRigidBody(bodies.back().get());
     return *bodies.back();
-  };
-  add(&slab, 0, btVector3(0, 0, -1));
-  btRigidBody& tumbler = add(&box, 0.03, btVector3(0, 0, 0.5));
+  }
+};
+
+/// A small Bullet scene stepped by world type W: a tumbling box dropped onto a slab, a second box
+/// thrown into it, a damped box, and a fast sphere fired at a thin wall (with a CCD threshold
+/// when `ccd`). Returns, per step, 18 numbers per dynamic body (per row: the basis row, the
+/// origin's, the linear and the angular velocity's coordinate), the sphere's last.
+template <class W>
+std::vector<double> bullet_scene_trace(bool ccd, int steps) {
+  btBoxShape slab(btVector3(50, 50, 1)), box(btVector3(0.1, 0.1, 0.03)), wall(btVector3(0.01, 2, 2));
+  btSphereShape ball(0.01);
+  BareBullet<W> bare;
+  bare.add(&slab, 0, btVector3(0, 0, -1));
+  btRigidBody& tumbler = bare.add(&box, 0.03, btVector3(0, 0, 0.5));
   tumbler.setAngularVelocity(btVector3(8, -5, 20));
-  btRigidBody& thrown = add(&box, 0.03, btVector3(-1, 0, 0.3));
+  btRigidBody& thrown = bare.add(&box, 0.03, btVector3(-1, 0, 0.3));
   thrown.setLinearVelocity(btVector3(4, 0, 1));
   thrown.setAngularVelocity(btVector3(0, 30, 0));
-  btRigidBody& damped = add(&box, 0.03, btVector3(2, 2, 1));
+  btRigidBody& damped = bare.add(&box, 0.03, btVector3(2, 2, 1));
   damped.setDamping(0.3, 0.5);
   damped.setAngularVelocity(btVector3(3, 3, 3));
-  add(&wall, 0, btVector3(5, 0, 1));
-  btRigidBody& bullet = add(&ball, 0.001, btVector3(4, 0, 1));
+  bare.add(&wall, 0, btVector3(5, 0, 1));
+  btRigidBody& bullet = bare.add(&ball, 0.001, btVector3(4, 0, 1));
   bullet.setLinearVelocity(btVector3(200, 0, 0));  // 20 cm a step at 1 kHz: through a 2 cm wall without CCD
   if (ccd) {
     bullet.setCcdMotionThreshold(0.005);
@@ -461,8 +473,8 @@ std::vector<double> bullet_scene_trace(bool ccd, int steps) {
     tumbler.applyCentralForce(btVector3(0.01, -0.02, 0.2));
     tumbler.applyTorque(btVector3(1e-4, -2e-4, 5e-5));
     thrown.applyTorque(btVector3(-3e-4, 0.0, 1e-4));
-    world.stepSimulation(1e-3, 0);
-    for (const auto& b : bodies) {
+    bare.world.stepSimulation(1e-3, 0);
+    for (const auto& b : bare.bodies) {
       if (b->isStaticObject()) continue;
       const btTransform& T = b->getWorldTransform();
       for (int r = 0; r < 3; ++r) {
@@ -473,7 +485,6 @@ std::vector<double> bullet_scene_trace(bool ccd, int steps) {
       }
     }
   }
-  for (const auto& b : bodies) world.removeRigidBody(b.get());
   return trace;
 }
 
@@ -508,29 +519,13 @@ struct CountingSolver : btSequentialImpulseConstraintSolver {
 /// Bodies handed to the solver over 10 steps: ten boxes in the air far apart, one on a slab.
 template <class W>
 long bodies_solved() {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btDbvtBroadphase broadphase;
-  CountingSolver solver;
-  W world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(btVector3(0, 0, -9.81));
   btBoxShape slab(btVector3(50, 50, 1)), box(btVector3(0.1, 0.1, 0.03));
-  std::vector<std::unique_ptr<btRigidBody>> bodies;
-  const auto add = [&](btCollisionShape* shape, double mass, const btVector3& p) {
-    btVector3 inertia(0, 0, 0);
-    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
-    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape, inertia);
-    info.m_startWorldTransform.setOrigin(p);
-    bodies.push_back(std::make_unique<btRigidBody>(info));
-    bodies.back()->setActivationState(DISABLE_DEACTIVATION);
-    world.addRigidBody(bodies.back().get());
-  };
-  add(&slab, 0, btVector3(0, 0, -1));
-  for (int i = 0; i < 10; ++i) add(&box, 0.03, btVector3(i, 0, 5));
-  add(&box, 0.03, btVector3(0, 3, 0.03));  // resting on the slab
-  for (int k = 0; k < 10; ++k) world.stepSimulation(1e-3, 0);
-  for (const auto& b : bodies) world.removeRigidBody(b.get());
-  return solver.bodies;
+  BareBullet<W, CountingSolver> bare;
+  bare.add(&slab, 0, btVector3(0, 0, -1));
+  for (int i = 0; i < 10; ++i) bare.add(&box, 0.03, btVector3(i, 0, 5));
+  bare.add(&box, 0.03, btVector3(0, 3, 0.03));  // resting on the slab
+  for (int k = 0; k < 10; ++k) bare.world.stepSimulation(1e-3, 0);
+  return bare.solver.bodies;
 }
 
 }  // namespace
