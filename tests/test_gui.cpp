@@ -219,7 +219,9 @@ TEST(Panel, ABackdropClearedByTheWindowLooksAsThePanelsOwnBackground) {
   // GIVEN the panel scene, and the panel drawn twice into a strip: over the window's old clear
   // colour with its own background, and over panel_backdrop() without it (as the window draws it)
   PanelScene ps(0.5);
-  auto& [s, gl, session, input, panel, renderer, frames] = ps;
+  // References, not a structured binding: clang 14 (the sanitizer build) cannot capture one.
+  Renderer& renderer = ps.renderer;
+  PanelFrames& frames = ps.frames;
   ASSERT_TRUE(frames.ready());
   const auto frame = [&](bool cleared) {
     LoopState loop;
@@ -250,7 +252,11 @@ TEST(Panel, ThePlotsBackgroundDrawnAroundThePlotsGivesImGuisOwnPixels) {
   // GIVEN the panel scene in flight, its plots window over the 3D view, drawn twice: with ImGui's
   // background for the window, and with the background drawn only where the plots leave it
   PanelScene ps(1.5);
-  auto& [s, gl, session, input, panel, renderer, frames] = ps;
+  const Scene& s = ps.s;
+  Interaction& input = ps.input;
+  Renderer& renderer = ps.renderer;
+  PanelFrames& frames = ps.frames;
+  const Session& session = ps.session;
   ASSERT_TRUE(frames.ready());
   const Snapshot snap = take_snapshot(session.world());
   const auto frame = [&](bool around) {
