@@ -311,6 +311,9 @@ nlohmann::json plan_json(const Plan& plan, const Options& opt) {
 std::string job_line(const fs::path& dir, const std::string& program, const std::string& assets, const Variant& v) {
   std::string line = "cd " + shell_quote(dir.string()) + " && ";
   if (!assets.empty()) line += "DRONESIM_ASSETS=" + shell_quote(assets) + " ";
+  // The runs share the host's cores already (a job per core): each a single thread, unless the
+  // caller's environment says otherwise (a World uses two threads from 512 drones by default).
+  line += "DRONESIM_THREADS=${DRONESIM_THREADS:-1} ";
   line += shell_quote(program) + " run variants/" + v.id + ".yaml --out runs/" + v.id + " >logs/" + v.id + ".txt 2>&1";
   return line;
 }

@@ -22,6 +22,7 @@ constexpr double kRunawayDistance = 1e5;    // m
 constexpr double kRunawaySpeed = 1e3;       // m/s
 constexpr std::size_t kParallelFrom = 512;  // drones
 constexpr unsigned kMaxThreads = 64;        // DRONESIM_THREADS is capped here
+constexpr unsigned kDefaultThreads = 2;     // without DRONESIM_THREADS (at most the cores allotted)
 constexpr double kCollisionGap = 0.2;       // s apart before a new contact counts again
 const ctrl::State kUnreadState{};           // handed to a controller that reads no state
 
@@ -29,15 +30,25 @@ const ctrl::State kUnreadState{};           // handed to a controller that reads
 
 World::World(const Scene& scene, std::uint64_t seed) : scene_(&scene), seed_(seed), dt_(1.0 / scene.world.physics_hz) {
   build();
-  // Opt-in (DRONESIM_THREADS=N): on the 2-core machines measured (README, Performance) Bullet's
-  // single-threaded step is ~70 % of the time and waking a worker costs about as much as it
-  // saves, so one thread is the default.
-  unsigned threads = 1;
-  if (const char* env = std::getenv("DRONESIM_THREADS")) {
+  // The per-drone pass (step 2-3) on two threads by default, for 512 drones or more: with the
+  // solver left to the bodies in contact (engine/flight_world.hpp) it is about half of a step,
+  // and on the 2-core host measured (README, Performance) the second thread takes full / raw
+  // from 1.18 to 1.02-1.04 at 1000 drones. Two, not every core: more were not measured, and the
+  // rest of the step is single-threaded. DRONESIM_THREADS=N sets it (1: serial); never more
+  // than the cores this process may use unless asked.
+  unsigned threads = std::min(kDefaultThreads, available_cores());
+  const char* env = std::getenv("DRONESIM_THREADS");
+  if (env) {
     // Capped: more workers than this only queue for the same cores.
     threads = static_cast<unsigned>(std::clamp(std::atoi(env), 1, static_cast<int>(kMaxThreads)));
   }
-  if (threads > 1 && drones_.size() >= kParallelFrom) pool_ = std::make_unique<ParallelFor>(threads);
+  if (threads > 1 && drones_.size() >= kParallelFrom) {
+    try {
+      pool_ = std::make_unique<ParallelFor>(threads);
+    } catch (const std::runtime_error&) {
+      if (env) throw;  // asked for: say so; by default the pass runs serially (the same results)
+    }
+  }
   if (scene.world.downwash.enabled) downwash_ = std::make_unique<Downwash>(scene.world.downwash);
 }
 
@@ -147,6 +158,7 @@ void World::build() {
     if (wind_desc_.dryden.enabled) start_dryden(r, i);
     drones_.push_back(std::move(r));
   }
+  addresses_.resize(drones_.size());
   for (std::size_t i = 0; i < drones_.size(); ++i) note_addresses(i);
 }
 
@@ -441,7 +453,6 @@ void World::mark_crashed(DroneRuntime& d, const std::string& why) {
 
 void World::note_addresses(std::size_t i) {
   const DroneRuntime& d = drones_[i];
-  if (addresses_.size() != drones_.size()) addresses_.resize(drones_.size());
   addresses_[i] = {&d, d.quad.get(), &d.quad->body(), d.controller.get(), d.controller->object_bytes(), d.control_every, d.control_phase};
 }
 
@@ -455,7 +466,7 @@ void World::prefetch(const PrefetchEntry& e) const {
   lines(e.runtime, 0, 256);
   lines(e.runtime, 384, 512);
   lines(e.quad, 0, sizeof(Quadrotor));
-  const auto* b = static_cast<const btRigidBody*>(e.body);
+  const btRigidBody* b = e.body;
   lines(b, 0, 192);
   lines(&b->getInvInertiaTensorWorld(), 0, 64);
   lines(&b->getLinearVelocity(), 0, 64);
@@ -527,10 +538,11 @@ void World::step() {
   v_before_.resize(drones_.size());
   w_before_.resize(drones_.size());
   diverged_.assign(drones_.size(), 0);
-  const bool ask_ahead = drones_.size() >= kPrefetchFrom && addresses_.size() == drones_.size();
+  const bool ask_ahead = drones_.size() >= kPrefetchFrom;
   const auto chunk = [this, ask_ahead](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      if (ask_ahead && i + kPrefetchAhead < end) prefetch(addresses_[i + kPrefetchAhead]);
+      // Past the block's end too (only hints: the next block may be another thread's).
+      if (ask_ahead && i + kPrefetchAhead < addresses_.size()) prefetch(addresses_[i + kPrefetchAhead]);
       if (drones_[i].in_world) diverged_[i] = advance(i) ? 0 : 1;
     }
   };

@@ -9,8 +9,9 @@
 //   5. crashes (hard ground impact) and drone-drone contacts are recorded. A non-finite or
 //      runaway state is caught at the start of the next step, before any controller reads it.
 //      A crashed drone's motors stop; a diverged one leaves the Bullet world. The rest fly on.
-// Steps 2-3 touch only each drone's own data, so with DRONESIM_THREADS=N (and 512 drones or more)
-// they are split over N threads; results are bit-identical either way (tested).
+// Steps 2-3 touch only each drone's own data, so from 512 drones they are split over two threads
+// (at most the cores allotted; DRONESIM_THREADS=N sets N, 1 for serial); results are
+// bit-identical either way (tested).
 #pragma once
 
 #include <deque>
@@ -181,13 +182,14 @@ class World {
   /// (each address there would be a cache miss of its own before the prefetch could be asked).
   /// Only hints: an entry out of date costs speed, never correctness (a prefetch never faults).
   struct PrefetchEntry {
-    const void* runtime;
-    const void* quad;
-    const void* body;
-    const void* controller;
+    const DroneRuntime* runtime;
+    const Quadrotor* quad;
+    const btRigidBody* body;
+    const ctrl::Controller* controller;
     std::size_t controller_bytes;
     long control_every, control_phase;
   };
+  /// Drone i's entry in addresses_ (sized to the swarm by build()), after it or its controller changed.
   void note_addresses(std::size_t i);
   void prefetch(const PrefetchEntry& e) const;
 

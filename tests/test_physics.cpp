@@ -2,10 +2,14 @@
 // forces applied once per step, crash handling, determinism; the trimmed Bullet world against Bullet's own.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <thread>
+#include <vector>
 
 #include "engine/runner.hpp"
 #include "engine/world.hpp"
@@ -194,6 +198,64 @@ TEST(Physics, ThreadedStepsAreBitIdenticalToSerialOnes) {
   EXPECT_EQ(t1, 1u);
   EXPECT_EQ(t2, 2u);
   EXPECT_EQ(serial, threaded);
+}
+
+TEST(ParallelFor, RunsEveryIndexExactlyOnceWhateverTheThreadsAndTheSize) {
+  for (const unsigned threads : {1u, 2u, 3u}) {
+    ParallelFor pool(threads);
+    for (const std::size_t n : {0ul, 1ul, 3ul, 5ul, 6ul, 17ul, 1000ul, 1001ul}) {
+      // GIVEN a count per index
+      std::vector<std::atomic<int>> seen(n);
+      // WHEN the pool runs over them (twice: the second run must start from the first block again)
+      for (int run = 0; run < 2; ++run) {
+        pool.run(n, [&](std::size_t begin, std::size_t end) {
+          EXPECT_LE(begin, end);
+          for (std::size_t i = begin; i < end; ++i) seen[i].fetch_add(1);
+        });
+      }
+      // THEN each index ran once a run
+      for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(seen[i].load(), 2) << threads << " threads, n " << n << ", index " << i;
+    }
+  }
+}
+
+TEST(ParallelFor, AThreadHeldUpLeavesTheRestOfItsShareToTheOthers) {
+  // GIVEN two threads, and a body that holds the worker up in the first block it takes
+  ParallelFor pool(2);
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<bool> held{false};
+  std::atomic<std::size_t> by_caller{0}, by_worker{0};
+  const std::size_t n = 1600;
+  // WHEN the pool runs over n indices
+  pool.run(n, [&](std::size_t begin, std::size_t end) {
+    if (std::this_thread::get_id() == caller) {
+      by_caller += end - begin;
+      return;
+    }
+    if (!held.exchange(true)) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    by_worker += end - begin;
+  });
+  // THEN the caller took every block but the one the worker was held up in (a static split
+  // would have left the worker half)
+  EXPECT_EQ(by_caller + by_worker, n);
+  EXPECT_LE(by_worker.load(), n / 16);
+}
+
+TEST(Physics, LargeSwarmsStepOnTwoThreadsByDefault) {
+  // GIVEN no DRONESIM_THREADS, a swarm of 600 and one of 100
+  unsetenv("DRONESIM_THREADS");
+  const auto swarm = [](int n) {
+    Scene s;
+    for (int i = 0; i < n; ++i) s.drones.push_back(drone("d" + std::to_string(i), seed_model(), {2.0 * i, 0.0, 2.0}, ctrl::ControllerType::cascaded));
+    return s;
+  };
+  const Scene large = swarm(600), small = swarm(100);
+  // WHEN each is built
+  const World a(large, 0), b(small, 0);
+  // THEN the large one steps on two threads (at most the cores this process may use), the small one on one
+  EXPECT_EQ(a.threads(), std::min(2u, available_cores()));
+  EXPECT_EQ(b.threads(), 1u);
+  EXPECT_GE(available_cores(), 1u);
 }
 
 TEST(Physics, DronesThatTouchCountACollisionEachAndFlyOn) {

@@ -227,6 +227,7 @@ def test_gather_marks_missing_runs(tmp_path):
     out = tmp_path / "jobs"
     assert dronesim("sweep", SCENE, "--seeds", "3..5", "--out", str(out), "--emit", "jobs").returncode == 0
     first = (out / "jobs.txt").read_text().splitlines()[0]
+    assert "DRONESIM_THREADS=${DRONESIM_THREADS:-1} " in first  # the jobs share the cores: one thread each
     assert subprocess.run(["bash", "-c", first]).returncode == 0
     r = dronesim("sweep", "--gather", str(out), "--metric", "q.rms_error_m")
     assert r.returncode == 1 and "1 ok, 0 failed, 2 missing" in r.stdout
