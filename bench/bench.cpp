@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -171,7 +172,10 @@ void BM_SplitWorlds(benchmark::State& state) {
   Scene left = whole, right = whole;
   left.drones.assign(whole.drones.begin(), whole.drones.begin() + n / 2);
   right.drones.assign(whole.drones.begin() + n / 2, whole.drones.end());
+  // Each World on one thread (the default splits the per-drone pass of a large one over two).
+  setenv("DRONESIM_THREADS", "1", 1);
   World one(whole, 0), a(left, 0), b(right, 0);
+  unsetenv("DRONESIM_THREADS");
   ParallelFor pool(2);
   World* halves[2] = {&a, &b};
   double t_raw = 0.0, t_one = 0.0, t_split = 0.0;
