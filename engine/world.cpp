@@ -33,9 +33,9 @@ World::World(const Scene& scene, std::uint64_t seed) : scene_(&scene), seed_(see
   // The per-drone pass (step 2-3) on two threads by default, for 512 drones or more: with the
   // solver left to the bodies in contact (engine/flight_world.hpp) it is about half of a step,
   // and on the 2-core host measured (README, Performance) the second thread takes full / raw
-  // from 1.18 to 1.02-1.04 at 1000 drones. Two, not every core: more were not measured, and the
-  // rest of the step is single-threaded. DRONESIM_THREADS=N sets it (1: serial); never more
-  // than the cores this process may use unless asked.
+  // from 1.19-1.22 to 1.03-1.04 at 1000 drones. Two, not every core: more were not measured,
+  // and the rest of the step is single-threaded. DRONESIM_THREADS=N sets it (1: serial); never
+  // more than the cores this process may use unless asked.
   unsigned threads = std::min(kDefaultThreads, available_cores());
   const char* env = std::getenv("DRONESIM_THREADS");
   if (env) {
