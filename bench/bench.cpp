@@ -172,10 +172,14 @@ void BM_SplitWorlds(benchmark::State& state) {
   Scene left = whole, right = whole;
   left.drones.assign(whole.drones.begin(), whole.drones.begin() + n / 2);
   right.drones.assign(whole.drones.begin() + n / 2, whole.drones.end());
-  // Each World on one thread (the default splits the per-drone pass of a large one over two).
+  // Each World on one thread (the default splits the per-drone pass of a large one over two);
+  // the caller's DRONESIM_THREADS, if any, is put back for the benchmarks after this one.
+  const char* given = std::getenv("DRONESIM_THREADS");
+  const std::string before = given ? given : "";
   setenv("DRONESIM_THREADS", "1", 1);
   World one(whole, 0), a(left, 0), b(right, 0);
-  unsetenv("DRONESIM_THREADS");
+  if (given) setenv("DRONESIM_THREADS", before.c_str(), 1);
+  else unsetenv("DRONESIM_THREADS");
   ParallelFor pool(2);
   World* halves[2] = {&a, &b};
   double t_raw = 0.0, t_one = 0.0, t_split = 0.0;
